@@ -32,7 +32,7 @@ class Est:
 
 
 def linear_swing(t0=0.0, t1=1.0, native_hz=120.0, onset=0.2, end=1.0):
-    t = np.arange(int(round((t1 - t0) * native_hz)) + 1) / native_hz + t0
+    t = np.arange(round((t1 - t0) * native_hz) + 1) / native_hz + t0
     return Swing(t, 10.0 + 20.0 * t, 5.0 + 40.0 * t, onset, end)
 
 

@@ -102,7 +102,7 @@ class _Baseline:
             p = max(p, self._progress)
         self._progress = p
         mk = self.reference_knee_deg.size
-        est = Estimate(p, float(self.reference_knee_deg[int(round(p * (mk - 1)))]), True, -1, (0.0, 1.0, 0.0),
+        est = Estimate(p, float(self.reference_knee_deg[round(p * (mk - 1))]), True, -1, (0.0, 1.0, 0.0),
                        "none", "", True, self._swing_index)
         self._last = est
         return est

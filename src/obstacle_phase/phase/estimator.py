@@ -461,7 +461,7 @@ class PhaseEstimator:
             # window, so this holds whatever the band)
             e_prev = self._prev_end_pos - l1
             e_pred = l1 + e_prev * (elapsed / self._prev_elapsed if self._prev_elapsed > 0 else 1.0)
-            e_pred = int(round(min(max(e_pred, float(l1)), float(l1 + m - 1))))
+            e_pred = round(min(max(e_pred, float(l1)), float(l1 + m - 1)))
             end_lo = max(l1, e_pred - self._long_window)
             end_hi = min(l1 + m - 1, e_pred + self._long_window)
         out = self._out
@@ -500,6 +500,6 @@ class PhaseEstimator:
         self._progress = p
         self._consecutive_above = self._consecutive_above + 1 if p > c.long_progress_threshold else 0
         mk = self.reference_knee_deg.size
-        knee = float(self.reference_knee_deg[int(round(p * (mk - 1)))])
+        knee = float(self.reference_knee_deg[round(p * (mk - 1))])
         return Estimate(p, knee, True, end, (t_y, s_y, n_matched / n),
                         EXTENSION_NAMES[case], "", True, self._swing_index, cost, int(evaluations))

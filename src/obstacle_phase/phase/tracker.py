@@ -69,7 +69,7 @@ def _predict(bel, tmp, rates, dt, step, q_p, mix):
         for ri in range(n_r):
             row = bel[si, ri]
             shift = rates[ri] * dt / step
-            k = int(math.floor(shift))
+            k = math.floor(shift)
             f = shift - k
             for j in range(n_p):
                 tmp[j] = 0.0
@@ -217,7 +217,7 @@ class ProgressTracker:
             raise ValueError(f"expected_swing_s: expected a finite duration > 0 s, got {expected_swing_s!r}")
         self.expected_swing_s = d
         step = float(c.tracker_progress_step)
-        n_p = int(math.floor(float(c.tracker_progress_max) / step + 1e-9)) + 1
+        n_p = math.floor(float(c.tracker_progress_max) / step + 1e-9) + 1
         self._step = step
         self._p = step * np.arange(n_p)
         h = _interp_ref(rs, self._p)
