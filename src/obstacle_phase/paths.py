@@ -6,6 +6,8 @@ their paths from here, so a rule and its script cannot disagree.
 
 from __future__ import annotations
 
+import string
+
 RESULTS = "results"
 
 # data (issue: recordings)
@@ -62,9 +64,18 @@ FIG6_PDF = f"{FIGURES}/fig6_noise.pdf"
 NOISE_BASELINES_FIG = f"{FIGURES}/noise_baselines.png"
 
 
-def noise_chunks(n_chunks: int) -> list[str]:
-    """The noise sweep's chunk files 0 .. n_chunks - 1."""
-    return [NOISE_CHUNK.format(chunk=i) for i in range(int(n_chunks))]
+def numbered(pattern: str, n: int) -> list[str]:
+    """The files of a numbered output in order: ``pattern``'s one wildcard set to 0 .. n - 1.
+
+    ``numbered(NOISE_CHUNK, noise.n_chunks)`` are the noise sweep's chunks, ``numbered(MODEL_PT, train.n_seeds)``
+    the trained models, ``numbered(MODEL_ONNX, ...)`` their ONNX exports, ``numbered(REAL_CHUNK, real.n_chunks)``
+    the real-crossing chunks.
+    """
+    names = {f for _, f, _, _ in string.Formatter().parse(pattern) if f}
+    if len(names) != 1:
+        raise ValueError(f"pattern {pattern!r}: expected exactly one wildcard, got {sorted(names)}")
+    (name,) = names
+    return [pattern.format(**{name: i}) for i in range(int(n))]
 
 
 HEADLINE_CSV = f"{TABLES}/headline.csv"
@@ -91,16 +102,6 @@ GA_HISTORY_PNG = f"{FIGURES}/ga_history.png"
 GA_HISTORY_PDF = f"{FIGURES}/ga_history.pdf"
 
 
-def model_paths(n_seeds: int) -> list[str]:
-    """The trained models of seeds 0 .. n_seeds - 1."""
-    return [MODEL_PT.format(model_seed=s) for s in range(int(n_seeds))]
-
-
-def onnx_model_paths(n_seeds: int) -> list[str]:
-    """The ONNX exports of the trained models of seeds 0 .. n_seeds - 1."""
-    return [MODEL_ONNX.format(model_seed=s) for s in range(int(n_seeds))]
-
-
 # realism of the generator against the Xu 2025 crossings (issue 10, section 3)
 XU_ROOT = "data/external/xu2025-cross-obstacle"
 REALISM_CSV = f"{TABLES}/realism.csv"
@@ -117,11 +118,6 @@ REAL_TABLE = f"{TABLES}/real_phase.csv"
 REAL_FIG = f"{FIGURES}/real_phase.png"
 REAL_IMU_TRIALS = f"{RESULTS}/real/real_imu_trials.csv"
 REAL_IMU_TABLE = f"{TABLES}/real_imu_phase.csv"
-
-
-def real_chunks(n_chunks: int) -> list[str]:
-    """The real-crossing chunks 0 .. n_chunks - 1."""
-    return [REAL_CHUNK.format(chunk=i) for i in range(int(n_chunks))]
 
 
 #: set to "off" to plan the workflow as on a fresh clone, whatever data/external/ holds (the README's rule graph)

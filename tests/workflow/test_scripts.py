@@ -80,7 +80,7 @@ def test_job_paths_come_from_paths_py():
     assert dict(inp) == {"angles": P.ANGLES, "segments": P.SEGMENTS, "predictions": P.PREDICTIONS}
     assert wc == {"chunk": "1"}
     _, inp, _, params, _, _, _ = snakefile_job(REPO / "workflow/scripts/noise_sweep.py", ["noise.n_chunks=3"], {})
-    assert list(inp["chunks"]) == P.noise_chunks(3)
+    assert list(inp["chunks"]) == P.numbered(P.NOISE_CHUNK, 3)
     _, _, _, params, _, _, _ = snakefile_job(REPO / "workflow/scripts/ga_search.py", [], {})
     assert params["checkpoint_dir"] == P.GA_CHECKPOINT_DIR
     _, inp, _, _, _, _, _ = snakefile_job(REPO / "workflow/scripts/table1.py", ["data=raw"], {})

@@ -2,7 +2,7 @@
 # Simulation rules take only rate/noise/phase (+ seed) params; plotting rules take only plot params, so a
 # plotting change reruns plotting rules alone and a noise.* change reruns the noise rules and what reads them.
 
-NOISE_CHUNKS = P.noise_chunks(CFG.noise.n_chunks)
+NOISE_CHUNKS = P.numbered(P.NOISE_CHUNK, CFG.noise.n_chunks)
 
 
 wildcard_constraints:
@@ -15,7 +15,9 @@ rule rate_sim:
         segments=P.SEGMENTS,
         predictions=P.PREDICTIONS,
         # rate.stream_inputs: the network re-predicts from its inputs sampled at each rate
-        models=P.model_paths(CFG.train.n_seeds) if CFG.rate.stream_inputs else [],
+        models=(
+            P.numbered(P.MODEL_PT, CFG.train.n_seeds) if CFG.rate.stream_inputs else []
+        ),
     output:
         table=report(
             P.RATE_TABLE, caption="../report/rate_accuracy.rst", category="Tables"

@@ -85,7 +85,7 @@ rule export_onnx:
 rule predict:
     input:
         dataset=P.DATASET,
-        models=P.model_paths(N_MODEL_SEEDS),
+        models=P.numbered(P.MODEL_PT, N_MODEL_SEEDS),
     output:
         predictions=P.PREDICTIONS,
     log:
@@ -186,7 +186,7 @@ rule angle_table:
 
 ALL_TARGETS.extend(
     [
-        *P.onnx_model_paths(N_MODEL_SEEDS),
+        *P.numbered(P.MODEL_ONNX, N_MODEL_SEEDS),
         P.GA_HISTORY,
         P.GA_BEST,
         P.GA_HISTORY_PNG,

@@ -4,7 +4,7 @@
 # named target `real` asks for them and says what to fetch when they are missing.
 
 XU_BOOKS = P.xu_workbooks()
-REAL_CHUNKS = P.real_chunks(CFG.real.n_chunks)
+REAL_CHUNKS = P.numbered(P.REAL_CHUNK, CFG.real.n_chunks)
 REAL_XU_TARGETS = [P.REAL_TABLE, P.REAL_TRIALS, P.REAL_FIG]
 AWINDA_FILES = P.awinda_files()
 REAL_AWINDA_TARGETS = [P.REAL_IMU_TABLE, P.REAL_IMU_TRIALS]
