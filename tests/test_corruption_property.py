@@ -167,23 +167,10 @@ class Bids(Format):
 
 class C3d(Format):
     def make(self, folder):
-        import ezc3d
-        from io_builders import fixture_maker
+        from io_builders import write_walk_c3d
 
-        walk = fixture_maker().walk
-        f, rate = 12, 100.0
-        t = np.arange(f) / rate
-        pts = ["R_ILIAC", "L_ILIAC", "R_EPICONDYLE", "L_EPICONDYLE", "R_MALLEOLUS", "L_MALLEOLUS"]
-        c = ezc3d.c3d()
-        c["parameters"]["POINT"]["RATE"]["value"] = [rate]
-        c["parameters"]["POINT"]["LABELS"]["value"] = ("RASI", "LASI", "RKNE", "LKNE", "RANK", "LANK")
-        c["parameters"]["POINT"]["UNITS"]["value"] = ["mm"]
-        xyz = np.stack([walk(p, t) for p in pts], axis=1)
-        c["data"]["points"] = np.concatenate([np.transpose(xyz, (2, 1, 0)), np.ones((1, 6, f))])
-        path = folder / "t.c3d"
-        c.write(str(path))
-        self.frames, self.points = f, 6
-        return path
+        self.frames, self.points = 12, 6
+        return write_walk_c3d(folder / "t.c3d", self.frames, 100.0)
 
     def read(self, path):
         from obstacle_phase.io.c3d import read_c3d

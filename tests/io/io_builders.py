@@ -41,3 +41,20 @@ def fixture_maker():
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
+
+
+def write_walk_c3d(path: Path, frames: int, rate_hz: float) -> Path:
+    """A .c3d of the fixtures' walk (six markers RASI..LANK, mm, z up), ``frames`` frames at ``rate_hz``."""
+    import ezc3d
+
+    walk = fixture_maker().walk
+    t = np.arange(frames) / rate_hz
+    pts = ["R_ILIAC", "L_ILIAC", "R_EPICONDYLE", "L_EPICONDYLE", "R_MALLEOLUS", "L_MALLEOLUS"]
+    c = ezc3d.c3d()
+    c["parameters"]["POINT"]["RATE"]["value"] = [rate_hz]
+    c["parameters"]["POINT"]["LABELS"]["value"] = ("RASI", "LASI", "RKNE", "LKNE", "RANK", "LANK")
+    c["parameters"]["POINT"]["UNITS"]["value"] = ["mm"]
+    xyz = np.stack([walk(p, t) for p in pts], axis=1)
+    c["data"]["points"] = np.concatenate([np.transpose(xyz, (2, 1, 0)), np.ones((1, 6, frames))])
+    c.write(str(path))
+    return path

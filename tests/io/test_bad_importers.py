@@ -8,7 +8,6 @@ here: a refusal must not be preceded by NumPy warnings on the terminal.
 from __future__ import annotations
 
 import re
-import shutil
 
 import numpy as np
 import pytest
@@ -23,14 +22,6 @@ pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
 
 TRIAL = ["--subject", "A", "--trial", "t03", "--obstacle-height-mm", "200", "--obstacle-length-mm", "150",
          "--obstacle-distance-mm", "120"]
-
-
-@pytest.fixture
-def raw(tmp_path):
-    d = tmp_path / "raw"
-    d.mkdir()
-    shutil.copy(FIXTURES / "subjects.csv", d / "subjects.csv")
-    return d
 
 
 def _write(tmp_path, name, text):

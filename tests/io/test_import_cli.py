@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import csv
-import shutil
 import subprocess
 import sys
 
 import numpy as np
 import pytest
-from io_builders import FIXTURES, fixture_maker, make_recording
+from io_builders import FIXTURES, make_recording, write_walk_c3d
 
 from obstacle_phase.cli import SUBCOMMANDS, main
 from obstacle_phase.io.mcap_format import read_recording, write_recording
@@ -18,14 +17,6 @@ from obstacle_phase.io.recording import RecordingError
 
 TRIAL = ["--subject", "A", "--trial", "t03", "--obstacle-height-mm", "200", "--obstacle-length-mm", "150",
          "--obstacle-distance-mm", "120", "--imu-clock-offset-s", "0.05"]
-
-
-@pytest.fixture
-def raw(tmp_path):
-    d = tmp_path / "raw"
-    d.mkdir()
-    shutil.copy(FIXTURES / "subjects.csv", d / "subjects.csv")
-    return d
 
 
 @pytest.mark.parametrize("mocap, imu, frames, rate_hz, samples, imu_hz, axis", [
@@ -57,19 +48,8 @@ def test_import_writes_a_recording_that_reads_back(raw, capsys, mocap, imu, fram
 
 
 def test_import_of_a_c3d(raw, tmp_path):
-    import ezc3d
-
-    walk = fixture_maker().walk
     f, rate = 40, 120.0
-    t = np.arange(f) / rate
-    pts = ["R_ILIAC", "L_ILIAC", "R_EPICONDYLE", "L_EPICONDYLE", "R_MALLEOLUS", "L_MALLEOLUS"]
-    c = ezc3d.c3d()
-    c["parameters"]["POINT"]["RATE"]["value"] = [rate]
-    c["parameters"]["POINT"]["LABELS"]["value"] = ("RASI", "LASI", "RKNE", "LKNE", "RANK", "LANK")
-    c["parameters"]["POINT"]["UNITS"]["value"] = ["mm"]
-    xyz = np.stack([walk(p, t) for p in pts], axis=1)
-    c["data"]["points"] = np.concatenate([np.transpose(xyz, (2, 1, 0)), np.ones((1, 6, f))])
-    c.write(str(tmp_path / "t.c3d"))
+    write_walk_c3d(tmp_path / "t.c3d", f, rate)
     assert main(["import", "--mocap", str(tmp_path / "t.c3d"), "--imu", str(FIXTURES / "xsens_mtmanager_new.txt"),
                  *TRIAL, "--out-dir", str(raw)]) == 0
     rec = read_recording(raw / "A" / "t03.mcap")

@@ -2,14 +2,13 @@
 
 import itertools
 import math
-import subprocess
-import sys
 
 import numpy as np
 import profiles as P
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from method_checks import assert_a_bad_sample_is_held, assert_imports_no_heavy_modules, thigh_streams
 
 from obstacle_phase.phase import PhaseConfig, PhaseEstimator, run_stream
 from obstacle_phase.phase.config import PhaseConfig as _PC  # noqa: F401  (same object, imported by path)
@@ -24,11 +23,7 @@ def est():
 
 
 def test_importing_the_estimator_pulls_in_neither_torch_nor_snakemake_nor_hydra():
-    code = ("import sys, obstacle_phase.phase, obstacle_phase.phase.baselines; "
-            "bad = [m for m in ('torch', 'snakemake', 'hydra', 'omegaconf') if m in sys.modules]; "
-            "print(','.join(bad)); sys.exit(1 if bad else 0)")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
-    assert r.returncode == 0, f"imported: {r.stdout.strip()} {r.stderr[-300:]}"
+    assert_imports_no_heavy_modules("obstacle_phase.phase", "obstacle_phase.phase.baselines")
 
 
 def test_update_returns_the_documented_fields(est):
@@ -81,15 +76,7 @@ def test_extension_is_short_for_the_first_three_updates_and_long_after_five_abov
 
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf"), 1e12, -500.0, "x", None])
 def test_a_bad_sample_is_reported_and_leaves_the_estimate_unchanged(est, bad):
-    t, y, _ = P.stream(PROF)
-    est.reset()
-    for a, b in zip(t[:80], y[:80]):
-        good = est.update(a, b)
-    e = est.update(t[80], bad)
-    assert e.valid is False and e.reason
-    assert e._replace(valid=True, reason="") == good
-    # the stream goes on as if the bad sample had never come
-    assert est.update(t[80], y[80]).valid
+    assert_a_bad_sample_is_held(est, PROF, bad)
 
 
 @pytest.mark.parametrize("dt", [0.0, -0.01, -0.9])
@@ -160,40 +147,6 @@ def test_run_stream_returns_one_value_per_sample_and_latencies():
 # ---------------------------------------------------------------- property tests (hypothesis)
 # Hypothesis draws the structure (kinds, sizes, where the bad samples go, their values); the bulk values come
 # from a NumPy generator seeded by a drawn integer, which keeps thousands of examples within seconds.
-_SPECIAL = st.sampled_from([float("nan"), float("inf"), -float("inf"), 1e300, -1e300, 1e6, 181.0])
-
-
-@st.composite
-def _streams(draw):
-    """A stream mixing a real swing with bad, constant, repeated and backwards samples."""
-    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
-    kind = draw(st.sampled_from(["swing", "noisy swing", "noise", "constant"]))
-    n = draw(st.integers(1, 90))
-    t = np.cumsum(np.full(n, 1.0 / draw(st.sampled_from([25.0, 100.0, 150.0])))) + draw(st.floats(-5, 5))
-    if kind in ("swing", "noisy swing"):
-        prof = P.SwingProfile(duration_s=draw(st.floats(0.3, 1.5)), peak_deg=draw(st.floats(10, 80)))
-        y = prof.thigh_at((t - t[0]) / prof.duration_s - 0.2)
-        if kind == "noisy swing":
-            y = y + rng.normal(0, draw(st.floats(0.05, 3.0)), n)
-    elif kind == "noise":
-        y = rng.uniform(-90, 120, n)
-    else:
-        y = np.full(n, draw(st.floats(-90, 120)))
-    y, t = list(y), list(t)
-    for _ in range(draw(st.integers(0, 8))):
-        i = draw(st.integers(0, n - 1))
-        what = draw(st.sampled_from(["value", "time", "repeat", "back"]))
-        if what == "value":
-            y[i] = draw(_SPECIAL)
-        elif what == "time":
-            t[i] = draw(_SPECIAL)
-        elif what == "repeat" and i > 0:
-            t[i] = t[i - 1]
-        elif what == "back" and i > 0:
-            t[i] = t[i - 1] - draw(st.floats(0, 10))
-    return t, y
-
-
 @st.composite
 def _references(draw):
     rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
@@ -243,7 +196,7 @@ def _shared(monotone):
 
 
 @settings(max_examples=2000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(stream=_streams(), monotone=st.booleans())
+@given(stream=thigh_streams(), monotone=st.booleans())
 def test_update_never_raises_never_returns_nan_and_rejects_exactly_the_bad_samples(stream, monotone):
     e = _shared(monotone)
     e.reset()
@@ -251,6 +204,6 @@ def test_update_never_raises_never_returns_nan_and_rejects_exactly_the_bad_sampl
 
 
 @settings(max_examples=500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(ref=_references(), stream=_streams(), monotone=st.booleans())
+@given(ref=_references(), stream=thigh_streams(), monotone=st.booleans())
 def test_any_reference_of_length_8_or_more_gives_finite_progress_in_range(ref, stream, monotone):
     _check_stream(PhaseEstimator(ref[0], ref[1], PhaseConfig(monotone=monotone)), stream, monotone)

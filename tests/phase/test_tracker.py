@@ -1,14 +1,12 @@
 """The progress tracker (phase.method=tracker, issue 11): interface, robustness, monotone output, accuracy."""
 
 import math
-import subprocess
-import sys
 
 import numpy as np
 import profiles as P
 import pytest
 from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
+from method_checks import assert_a_bad_sample_is_held, assert_imports_no_heavy_modules, thigh_streams
 
 from obstacle_phase.phase import PhaseConfig, PhaseEstimator, make_estimator, run_stream
 from obstacle_phase.phase.tracker import ProgressTracker
@@ -27,11 +25,7 @@ def _rmse(x):
 
 
 def test_importing_the_tracker_pulls_in_neither_torch_nor_snakemake_nor_hydra():
-    code = ("import sys, obstacle_phase.phase.tracker; "
-            "bad = [m for m in ('torch', 'snakemake', 'hydra', 'omegaconf') if m in sys.modules]; "
-            "print(','.join(bad)); sys.exit(1 if bad else 0)")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
-    assert r.returncode == 0, f"imported: {r.stdout.strip()} {r.stderr[-300:]}"
+    assert_imports_no_heavy_modules("obstacle_phase.phase.tracker")
 
 
 def test_make_estimator_builds_the_method_the_config_names():
@@ -80,14 +74,7 @@ def test_noise_is_averaged_better_than_by_the_papers_estimator():
 
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), 1e12, "x", None])
 def test_a_bad_sample_is_reported_and_leaves_the_estimate_unchanged(trk, bad):
-    t, y, _ = P.stream(PROF)
-    trk.reset()
-    for a, b in zip(t[:80], y[:80]):
-        good = trk.update(a, b)
-    e = trk.update(t[80], bad)
-    assert e.valid is False and e.reason
-    assert e._replace(valid=True, reason="") == good
-    assert trk.update(t[80], y[80]).valid
+    assert_a_bad_sample_is_held(trk, PROF, bad)
 
 
 def test_a_bad_reference_or_duration_raises_one_line_naming_it():
@@ -97,34 +84,8 @@ def test_a_bad_reference_or_duration_raises_one_line_naming_it():
         ProgressTracker(REF_THIGH, REF_KNEE, expected_swing_s=0.0)
 
 
-_SPECIAL = st.sampled_from([float("nan"), float("inf"), -float("inf"), 1e300, -1e300, 1e6, 181.0])
-
-
-@st.composite
-def _streams(draw):
-    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
-    n = draw(st.integers(1, 120))
-    t = np.cumsum(np.full(n, 1.0 / draw(st.sampled_from([25.0, 40.0, 150.0])))) + draw(st.floats(-5, 5))
-    kind = draw(st.sampled_from(["swing", "noise", "constant"]))
-    if kind == "swing":
-        prof = P.SwingProfile(duration_s=draw(st.floats(0.3, 1.5)), peak_deg=draw(st.floats(10, 80)))
-        y = prof.thigh_at((t - t[0]) / prof.duration_s - 0.2) + rng.normal(0, draw(st.floats(0, 3)), n)
-    elif kind == "noise":
-        y = rng.uniform(-90, 120, n)
-    else:
-        y = np.full(n, draw(st.floats(-90, 120)))
-    y, t = list(y), list(t)
-    for _ in range(draw(st.integers(0, 8))):
-        i = draw(st.integers(0, n - 1))
-        if draw(st.booleans()):
-            y[i] = draw(_SPECIAL)
-        else:
-            t[i] = draw(_SPECIAL)
-    return t, y
-
-
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(stream=_streams())
+@given(stream=thigh_streams(max_samples=120, rates_hz=(25.0, 40.0, 150.0), faults=("value", "time")))
 def test_update_never_raises_never_returns_nan_and_holds_on_bad_samples(trk, stream):
     trk.reset()
     last = trk.last
