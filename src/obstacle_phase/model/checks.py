@@ -77,6 +77,8 @@ def check_predict_inputs(ankle_height_mm, pre_thigh_deg, leg_length_mm, ankle_le
             or not (a.shape[0] == p.shape[0] == leg.shape[0])):
         raise DataError(f"{where}: expected ankle_height_mm (N, {ankle_length}), pre_thigh_deg (N, {pre_length}), "
                         f"leg_length_mm (N,); got {a.shape}, {p.shape}, {leg.shape}")
+    if _all_accepted((a, p, leg), ranges):  # the common case: two reductions per input, no per-element masks
+        return a.astype(np.float32), p.astype(np.float32), leg.astype(np.float32), single
     for name, arr in zip(INPUT_NAMES, (a, p, leg)):
         bad = ~np.isfinite(arr)
         if bad.any():
@@ -93,6 +95,24 @@ def check_predict_inputs(ankle_height_mm, pre_thigh_deg, leg_length_mm, ankle_le
                                 f"{ranges[name][1]:.6g}] widened by {INPUT_RANGE_MARGIN:.0%} of its span); expected "
                                 "inputs like the training data's")
     return a.astype(np.float32), p.astype(np.float32), leg.astype(np.float32), single
+
+
+def _all_accepted(arrays, ranges) -> bool:
+    """True when every input is finite and (with ``ranges``) inside its accepted range: the fast test before the
+    element-wise search for the first offender that :func:`check_predict_inputs` runs only when this is False
+    (min/max propagate NaN, and a NaN or infinite bound comparison is False, so nothing bad passes)."""
+    for name, arr in zip(INPUT_NAMES, arrays):
+        if arr.size == 0:
+            continue
+        mn, mx = float(arr.min()), float(arr.max())
+        if ranges is None:
+            if not (math.isfinite(mn) and math.isfinite(mx)):
+                return False
+        else:
+            lo, hi = allowed_range(*ranges[name])
+            if not (lo <= mn and mx <= hi):
+                return False
+    return True
 
 
 def check_onset_knee(onset_knee_deg, n: int, where: str = "predict") -> np.ndarray:

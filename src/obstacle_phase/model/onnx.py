@@ -22,7 +22,10 @@ to a temporary name first and renamed).
 :class:`OnnxPredictor` imports NumPy and onnxruntime only (never torch): ``OnnxPredictor.load("model.onnx")``
 or ``Predictor.load("model.onnx")`` (which dispatches on the suffix) give the same ``predict(ankle_height_mm,
 pre_thigh_deg, leg_length_mm, onset_knee_deg=None) -> (thigh_deg, knee_deg)`` as the torch predictor, with the
-same input checks (:func:`obstacle_phase.model.data.prepare_inputs`).
+same input checks (:func:`obstacle_phase.model.data.prepare_inputs`). One crossing per call (the controller's
+call) runs on a second session of the same file with the batch axis fixed to 1 and its inputs and output bound
+to preallocated buffers (``run_with_iobinding``); batches run on the dynamic-batch session. Where the time of
+a call goes, and the speedup over torch: docs/control_measurements.md.
 
 Exporter: torch 2.13's TorchScript-based exporter (``torch.onnx.export(..., dynamo=False)``, opset 17) exports
 every genome layer type (dense, conv, GRU, LSTM, self-attention and the attention output stage) offline; the
@@ -35,6 +38,7 @@ import hashlib
 import json
 import os
 import tempfile
+import threading
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -132,13 +136,20 @@ def export_onnx(model_path: Path | str, out_path: Path | str, tolerance_deg: flo
     return out_path
 
 
-def _session(path: Path, threads: int = 1):
+def _session(path: Path, threads: int = 1, batch_one: bool = False):
+    """An onnxruntime session on ``threads`` intra-op threads (one inter-op thread, sequential execution, every
+    graph optimisation). ``batch_one``: the batch axis ``n`` fixed to 1, so the shape arithmetic of the dynamic
+    axis (about a third of the exported graph's nodes) folds into constants at load time."""
     import onnxruntime as ort
 
     opts = ort.SessionOptions()
     opts.intra_op_num_threads = int(threads)
     opts.inter_op_num_threads = 1
+    opts.execution_mode = ort.ExecutionMode.ORT_SEQUENTIAL
+    opts.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_ALL
     opts.log_severity_level = 3
+    if batch_one:
+        opts.add_free_dimension_override_by_name("n", 1)
     return ort.InferenceSession(str(path), sess_options=opts, providers=["CPUExecutionProvider"])
 
 
@@ -164,6 +175,21 @@ class OnnxPredictor:
         self.model_cfg = dict(model_cfg)
         self.meta = dict(meta)
         self.path = path
+        self._one = None  # the batch-of-one session and its bound buffers (the controller's call): load() binds it
+        self._lock = threading.Lock()
+
+    def _bind_one(self, threads: int) -> None:
+        """The session for one crossing per call: batch axis fixed to 1, inputs and output bound once to
+        preallocated buffers (``run_with_iobinding``: no feed dict, no output allocation per call)."""
+        sess = _session(self.path, threads, batch_one=True)
+        bufs = (np.zeros((1, self.ankle_length), np.float32), np.zeros((1, self.pre_length), np.float32),
+                np.zeros(1, np.float32))
+        out = np.zeros((1, 2, self.out_length), np.float32)
+        binding = sess.io_binding()
+        for name, buf in zip(INPUT_NAMES, bufs, strict=True):
+            binding.bind_input(name, "cpu", 0, np.float32, list(buf.shape), buf.ctypes.data)
+        binding.bind_output(OUTPUT_NAME, "cpu", 0, np.float32, list(out.shape), out.ctypes.data)
+        self._one = (sess, binding, bufs, out)
 
     @classmethod
     def load(cls, path: Path | str, threads: int = 1) -> OnnxPredictor:
@@ -198,13 +224,29 @@ class OnnxPredictor:
         names = [i.name for i in session.get_inputs()]
         if names != list(INPUT_NAMES):
             raise DataError(f"{path}: graph inputs expected {list(INPUT_NAMES)}, got {names}")
-        return cls(session, shapes, model_cfg, meta, path, ranges)
+        pred = cls(session, shapes, model_cfg, meta, path, ranges)
+        try:
+            pred._bind_one(threads)
+        except Exception as exc:  # noqa: BLE001 - a graph whose batch axis is not "n" (not written by export_onnx)
+            raise DataError(f"{path}: graph cannot run with its batch axis n fixed to 1 ({type(exc).__name__}: "
+                            f"{(str(exc).splitlines() or [''])[0][:200]}); expected a file written by export_onnx") \
+                from None
+        return pred
 
     def predict(self, ankle_height_mm, pre_thigh_deg, leg_length_mm, onset_knee_deg=None):
         """As :meth:`obstacle_phase.model.predictor.Predictor.predict`: (thigh_deg, knee_deg), (L,) or (N, L)."""
         a, p, leg, single = prepare_inputs(self.ankle_length, self.pre_length, ankle_height_mm, pre_thigh_deg,
                                            leg_length_mm, where="predict", ranges=self.input_ranges)
-        y = self.session.run(None, {INPUT_NAMES[0]: a, INPUT_NAMES[1]: p, INPUT_NAMES[2]: leg})[0]
+        if a.shape[0] == 1 and self._one is not None:
+            sess, binding, (ba, bp, bl), out = self._one
+            with self._lock:  # the bound buffers are shared: one call at a time
+                ba[...] = a
+                bp[...] = p
+                bl[...] = leg
+                sess.run_with_iobinding(binding)
+                y = out.astype(np.float64)  # a copy: the buffer is overwritten by the next call
+        else:
+            y = self.session.run(None, {INPUT_NAMES[0]: a, INPUT_NAMES[1]: p, INPUT_NAMES[2]: leg})[0]
         return finish_prediction(y, onset_knee_deg, self.model_cfg["knee_adjust"],
                                  self.model_cfg["knee_blend_fraction"], single)
 

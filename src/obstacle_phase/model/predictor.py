@@ -186,7 +186,7 @@ class Predictor:
         sh = self.shapes
         a, p, leg, single = prepare_inputs(sh.ankle_length, sh.pre_length, ankle_height_mm, pre_thigh_deg,
                                            leg_length_mm, where="predict", ranges=self.input_ranges)
-        with torch.no_grad():
+        with torch.inference_mode():  # no autograd bookkeeping at all (faster than no_grad)
             y = self.net(torch.from_numpy(a), torch.from_numpy(p), torch.from_numpy(leg)).numpy()
         return finish_prediction(y, onset_knee_deg, self.model_cfg.knee_adjust,
                                  self.model_cfg.knee_blend_fraction, single)
