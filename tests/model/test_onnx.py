@@ -94,6 +94,22 @@ def test_every_layer_type_exports_and_matches(kind, tmp_path):
     assert np.std(th_t[:, 20]) > 1e-3  # inputs reach the output (not a constant graph)
 
 
+def test_single_crossing_calls_do_not_share_their_output_buffer(trained, data):
+    """One crossing per call runs on the bound batch-of-one session: each call's result is its own array
+    (a later call must not overwrite an earlier result), equal to the same crossing predicted in a batch."""
+    te = from_dataset(data, "test")
+    ox = OnnxPredictor.load(trained / "model.onnx")
+    first = ox.predict(te.ankle_height_mm[0], te.pre_thigh_deg[0], te.leg_length_mm[0], onset_knee_deg=5.0)
+    kept = (first[0].copy(), first[1].copy())
+    ox.predict(te.ankle_height_mm[1], te.pre_thigh_deg[1], te.leg_length_mm[1], onset_knee_deg=20.0)
+    np.testing.assert_array_equal(first[0], kept[0])
+    np.testing.assert_array_equal(first[1], kept[1])
+    th_b, kn_b = ox.predict(te.ankle_height_mm[:2], te.pre_thigh_deg[:2], te.leg_length_mm[:2],
+                            onset_knee_deg=np.array([5.0, 20.0]))
+    assert np.max(np.abs(th_b[0] - kept[0])) <= PARITY_DEG and np.max(np.abs(kn_b[0] - kept[1])) <= PARITY_DEG
+    assert np.max(np.abs(th_b[1] - kept[0])) > 1000 * PARITY_DEG  # the second crossing differs
+
+
 def test_metadata_carries_shapes_config_and_source(trained):
     ox = OnnxPredictor.load(trained / "model.onnx")
     assert ox.shapes.ankle_length == 100 and ox.shapes.pre_length == 20 and ox.shapes.out_length == 100
