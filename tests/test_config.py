@@ -90,83 +90,33 @@ def test_paper_claims_live_in_the_paper_section_only():
             assert not [k for k in cfg[section] if str(k).startswith("paper")], section
 
 
-# ------------------------------------------------------------- every field: refused at compose time, one line
-
-#: sections whose every field is declared with its rules (config_base.param); "" is the root (seed)
-DECLARED = ("", "data", "angles", "segment", "paper", "plot", "rate", "noise", "ga", "model", "train")
+# ------------------------------------------------------------- every field: tests/test_config_walk.py
 
 
-def _fields():
-    """(override key, dataclasses.Field) for every field of the declared sections, Table I rows included."""
-    import dataclasses
+def test_the_cached_composition_equals_hydras_own():
+    """compose_config caches the composition of the group choices and applies value overrides by Hydra's
+    own code: the same config as a fresh Hydra compose, for group, value and mixed overrides."""
+    from omegaconf import OmegaConf
 
-    from obstacle_phase.config import Config, SubjectConfig
+    from obstacle_phase.config import CONF_DIR, _hydra_compose
 
-    cfg = Config()
-    for section in DECLARED:
-        obj = cfg if section == "" else getattr(cfg, section)
-        for f in dataclasses.fields(obj):
-            if section == "" and f.name != "seed":
-                continue
-            if section == "data" and f.name == "subjects":
-                for sf in dataclasses.fields(SubjectConfig):
-                    yield f"data.subjects.0.{sf.name}", sf
-            key = f"{section}.{f.name}" if section else f.name
-            yield key, f
+    for overrides in ([], ["phase.n=30"], ["experiment=quick"], ["synth.trials_per_subject=5", "experiment=quick"],
+                      ["data=raw", "seed=3"], ["rate.rates_hz=[25,50]", "plot.formats=[svg]"],
+                      ["phase.local_cost=abs", "++phase.extra=1"]):
+        cached = OmegaConf.to_container(compose_config(overrides))
+        assert cached == OmegaConf.to_container(_hydra_compose(str(CONF_DIR), overrides)), overrides
+    a, b = compose_config(["phase.n=30"]), compose_config([])
+    assert a.phase.n == 30 and b.phase.n == 50  # the cached base is copied, never changed
 
 
-FIELDS = list(_fields())
+def test_string_options_are_enums_equal_to_their_strings():
+    from obstacle_phase.config import section_dict
+    from obstacle_phase.phase.config import LocalCost, PhaseConfig
 
-
-def _is_list(f) -> bool:
-    return str(f.type).startswith("list")
-
-
-def _out_of_range(f) -> str | None:
-    """A value breaking the field's rules, as Hydra override text; None for a bool (only a type to break)."""
-    m = f.metadata
-    if "in" in m:
-        return "[nope]" if _is_list(f) else "nope"
-    if "min_len" in m:
-        return '""'
-    is_int = "int" in str(f.type)
-    for key, delta in (("gt", 0), ("ge", -1), ("lt", 0), ("le", 1)):
-        if key in m:
-            v = m[key] + delta * (1 if is_int else max(1.0, abs(m[key])))
-            text = str(int(v)) if is_int else repr(float(v))
-            return f"[{text}]" if _is_list(f) else text
-    if _is_list(f) and "min_items" in m:
-        return "[]"
-    return None
-
-
-@pytest.mark.parametrize("key, f", FIELDS, ids=[k for k, _ in FIELDS])
-def test_every_declared_field_has_a_doc_and_rules(key, f):
-    assert f.metadata.get("doc"), f"{key}: no doc"
-    assert _out_of_range(f) is not None or f.type in ("bool", bool), f"{key}: no rule (bounds or options)"
-
-
-@pytest.mark.parametrize("key, f", FIELDS, ids=[k for k, _ in FIELDS])
-def test_every_field_out_of_range_is_refused_naming_it(key, f):
-    bad = _out_of_range(f)
-    if bad is None:
-        assert f.type in ("bool", bool)  # a bool has no range: its wrong-type case is below
-        return
-    with pytest.raises(ConfigError) as exc:
-        compose_config([f"{key}={bad}"])
-    msg = str(exc.value)
-    name = key.replace(".0.", ".")
-    assert "\n" not in msg and msg.startswith(f"{name}: expected "), msg
-    assert "np." not in msg
-
-
-@pytest.mark.parametrize("key, f", FIELDS, ids=[k for k, _ in FIELDS])
-def test_every_field_of_the_wrong_type_is_refused_naming_it(key, f):
-    wrong = "[1,2]" if str(f.type) == "str" else "abc"
-    with pytest.raises(ConfigError) as exc:
-        compose_config([f"{key}={wrong}"])
-    msg = str(exc.value)
-    assert "\n" not in msg and key in msg, msg
+    cfg = compose_config(["phase.local_cost=abs"])
+    assert cfg.phase.local_cost is LocalCost.abs and cfg.phase.local_cost == "abs"
+    assert type(section_dict(cfg, "phase")["local_cost"]) is str  # a rule's params stay plain strings
+    assert PhaseConfig(local_cost="squared").local_cost is LocalCost.squared
 
 
 @pytest.mark.parametrize("override, message", [
@@ -176,6 +126,8 @@ def test_every_field_of_the_wrong_type_is_refused_naming_it(key, f):
     ("rate.rates_hz=[1e9]", "rate.rates_hz: expected a list of at least 1 and at most 100 items"),
     ("noise.n_chunks=100000", "noise.n_chunks: expected a finite number >= 1 and <= 256"),
     ("plot.style=nope", "plot.style: expected one of 'white'"),
+    ("phase.local_cost=nope", "phase.local_cost: expected one of 'segment', 'abs', 'squared', got 'nope'"),
+    ("phase.n=abc", "phase.n: expected an integer >= 4 and <= 100000, got 'abc'"),
     ("plot.formats=[]", "plot.formats: expected a list of at least 1"),
     ("seed=-1", "seed: expected a finite number >= 0 and <= 4294967295, got -1"),
     ("seed=4294967296", "seed: expected a finite number >= 0 and <= 4294967295, got 4294967296"),

@@ -12,8 +12,10 @@ schema's and equal the ``default`` group files.
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from obstacle_phase.config_base import check, from_dict, param, to_dict, validate  # noqa: F401
 from obstacle_phase.errors import ConfigError
@@ -53,14 +55,18 @@ def _table1() -> list[SubjectConfig]:
     ]
 
 
-#: where the recordings come from
-DATA_SOURCES = ("synthetic", "raw")
+class DataSource(enum.StrEnum):
+    """Where the recordings come from (``data.source``)."""
+
+    synthetic = "synthetic"
+    raw = "raw"
+
 
 
 @dataclass
 class DataConfig:
-    source: str = param("synthetic", doc="synthetic (the embedded generator writes the recordings under "
-                        "results/) or raw (read data/raw/)", **{"in": DATA_SOURCES})
+    source: DataSource = param(DataSource.synthetic, doc="synthetic (the embedded generator writes the "
+                               "recordings under results/) or raw (read data/raw/)")
     raw_dir: str = param("data/raw", doc="folder of the real recordings (data=raw)", **_TEXT)
     skip_bad_trials: bool = param(False, doc="a trial that fails conversion is listed and skipped instead of "
                                   "stopping the run")
@@ -151,11 +157,42 @@ class PaperConfig:
         validate(self, "paper")
 
 
-#: seaborn's styles, contexts and named palettes
-PLOT_STYLES = ("white", "dark", "whitegrid", "darkgrid", "ticks")
-PLOT_CONTEXTS = ("paper", "notebook", "talk", "poster")
-PLOT_PALETTES = ("deep", "muted", "pastel", "bright", "dark", "colorblind")
-PLOT_FORMATS = ("png", "pdf", "svg")
+class PlotStyle(enum.StrEnum):
+    """seaborn's styles."""
+
+    white = "white"
+    dark = "dark"
+    whitegrid = "whitegrid"
+    darkgrid = "darkgrid"
+    ticks = "ticks"
+
+
+class PlotContext(enum.StrEnum):
+    """seaborn's contexts (font sizes)."""
+
+    paper = "paper"
+    notebook = "notebook"
+    talk = "talk"
+    poster = "poster"
+
+
+class PlotPalette(enum.StrEnum):
+    """seaborn's named palettes."""
+
+    deep = "deep"
+    muted = "muted"
+    pastel = "pastel"
+    bright = "bright"
+    dark = "dark"
+    colorblind = "colorblind"
+
+
+class PlotFormat(enum.StrEnum):
+    """File formats of the figures."""
+
+    png = "png"
+    pdf = "pdf"
+    svg = "svg"
 
 
 @dataclass
@@ -163,12 +200,11 @@ class PlotConfig:
     """Plotting options only: a change here reruns the plotting rules and nothing else."""
 
     dpi: int = param(150, doc="resolution of the PNG figures, dots per inch", ge=30, le=1200)
-    formats: list[str] = param(factory=lambda: ["png", "pdf"], doc="file formats of the figures",
-                               min_items=1, max_items=3, **{"in": PLOT_FORMATS})
-    style: str = param("whitegrid", doc="seaborn style", **{"in": PLOT_STYLES})
-    context: str = param("paper", doc="seaborn context (font sizes)", **{"in": PLOT_CONTEXTS})
-    palette: str = param("colorblind", doc="seaborn palette for one colour per method",
-                         **{"in": PLOT_PALETTES})
+    formats: list[PlotFormat] = param(factory=lambda: [PlotFormat.png, PlotFormat.pdf],
+                                      doc="file formats of the figures", min_items=1, max_items=3)
+    style: PlotStyle = param(PlotStyle.whitegrid, doc="seaborn style")
+    context: PlotContext = param(PlotContext.paper, doc="seaborn context (font sizes)")
+    palette: PlotPalette = param(PlotPalette.colorblind, doc="seaborn palette for one colour per method")
     width_in: float = param(7.0, doc="figure width, inches (heights follow each figure's layout)", gt=0.0,
                             le=40.0)
 
@@ -218,8 +254,6 @@ def compose_config(overrides: list[str] | None = None, config_dir: Path | str | 
     Returns the OmegaConf DictConfig (resolved, typed). A wrong type or an out-of-range value raises
     :class:`ConfigError` naming the field, before any job runs.
     """
-    from hydra import compose, initialize_config_dir
-    from hydra.core.global_hydra import GlobalHydra
     from omegaconf import OmegaConf
     from omegaconf.errors import OmegaConfBaseException
 
@@ -227,16 +261,13 @@ def compose_config(overrides: list[str] | None = None, config_dir: Path | str | 
     conf_dir = str(Path(config_dir or CONF_DIR).resolve())
     overrides = [str(o) for o in (overrides or [])]
     _check_group_options(overrides, Path(conf_dir))
-    if GlobalHydra.instance().is_initialized():
-        GlobalHydra.instance().clear()
     try:
-        with initialize_config_dir(config_dir=conf_dir, version_base="1.3"):
-            cfg = compose(config_name="config", overrides=list(overrides or []))
+        cfg = _compose_hydra(conf_dir, overrides)
     except OmegaConfBaseException as exc:
-        raise ConfigError(_one_line(exc)) from None
+        raise ConfigError(_override_message(exc, overrides) or _one_line(exc)) from None
     except Exception as exc:  # Hydra's own override/compose errors
         if type(exc).__module__.startswith(("hydra", "omegaconf")):
-            raise ConfigError(_one_line(exc)) from None
+            raise ConfigError(_override_message(exc, overrides) or _one_line(exc)) from None
         raise
     try:
         OmegaConf.to_object(cfg)  # runs every section's __post_init__ range checks
@@ -244,6 +275,99 @@ def compose_config(overrides: list[str] | None = None, config_dir: Path | str | 
         cause = exc.__cause__ if isinstance(exc.__cause__, ConfigError) else None
         raise (cause or ConfigError(_one_line(exc))) from None
     return cfg
+
+
+#: Hydra's composition of the group choices, by (conf dir, group overrides, conf files' stamps)
+_COMPOSED: dict = {}
+
+
+def _hydra_compose(conf_dir: str, overrides: list[str]):
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    if GlobalHydra.instance().is_initialized():
+        GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=conf_dir, version_base="1.3"):
+        return compose(config_name="config", overrides=list(overrides))
+
+
+def _compose_hydra(conf_dir: str, overrides: list[str]):
+    """Hydra's ``compose`` of ``conf_dir``'s ``config.yaml`` with ``overrides``, the same config and errors.
+
+    Hydra takes ~0.5 s to build the defaults tree and load the group files, every call. The composition of the
+    group choices (``experiment=quick``, ``data=raw``) is cached (keyed by the conf files' sizes and times), and
+    the value overrides (``phase.n=30``) are applied to a copy by Hydra's own override code, as ``compose``
+    applies them after the defaults. Anything else (sweeps, packages, ``hydra.*``) goes through ``compose``.
+    """
+    import copy
+
+    try:
+        from hydra._internal.config_loader_impl import ConfigLoaderImpl
+        from hydra.core.override_parser.overrides_parser import OverridesParser
+
+        apply = ConfigLoaderImpl._apply_overrides_to_config
+    except (ImportError, AttributeError):  # pragma: no cover - another Hydra: compose every time
+        return _hydra_compose(conf_dir, overrides)
+    parsed = OverridesParser.create().parse_overrides(overrides)
+    groups, values = [], []
+    for text, o in zip(overrides, parsed, strict=True):
+        is_value = (o.package is None and not o.is_sweep_override() and not o.is_hydra_override()
+                    and "/" not in o.key_or_group and not (Path(conf_dir) / o.key_or_group).is_dir())
+        (values if is_value else groups).append((text, o))
+    stamp = tuple(sorted((str(p), p.stat().st_mtime_ns, p.stat().st_size) for p in Path(conf_dir).rglob("*.yaml")))
+    key = (conf_dir, tuple(t for t, _ in groups), stamp)
+    if key not in _COMPOSED:
+        if len(_COMPOSED) > 16:
+            _COMPOSED.clear()
+        _COMPOSED[key] = _hydra_compose(conf_dir, [t for t, _ in groups])
+    cfg = copy.deepcopy(_COMPOSED[key])
+    apply([o for _, o in values], cfg)
+    return cfg
+
+
+def schema_field(key: str, root: type | None = None):
+    """``(annotation, rules)`` of the schema field a dotted override key names (``phase.n``,
+    ``data.subjects.0.id``), or None when the key names no field."""
+    import dataclasses
+    import typing
+
+    from obstacle_phase.config_base import field_types, rules_of
+
+    cls: Any = root or Config
+    tp: Any = None
+    meta: dict = {}
+    for part in key.split("."):
+        if part.isdigit() and typing.get_origin(tp) is list:
+            tp = typing.get_args(tp)[0]
+            cls = tp
+            continue
+        if not dataclasses.is_dataclass(cls):
+            return None
+        fields = {f.name: f for f in dataclasses.fields(cls)}
+        if part not in fields:
+            return None
+        tp, meta = field_types(cls).get(part), rules_of(cls, fields[part])
+        cls = tp
+    return tp, meta
+
+
+def _override_message(exc: Exception, overrides: list[str]) -> str | None:
+    """Hydra's "Error merging override K=V: ..." as ``"K: expected <type and rules>, got 'V'"``."""
+    from obstacle_phase.config_base import type_expectation
+
+    head = str(exc).split("\n")[0]
+    for o in overrides:
+        if head not in (f"Error merging override {o}", f"Error merging override {o}:") and not head.startswith(
+                f"Error merging override {o}: "):
+            continue
+        key, eq, value = o.lstrip("+").partition("=")
+        if not eq or key.startswith("~"):
+            return None
+        found = schema_field(key)
+        if found is None:
+            return None
+        return f"{key}: expected {type_expectation(*found)}, got {value!r}"
+    return None
 
 
 def _check_group_options(overrides: list[str], conf_dir: Path) -> None:
@@ -315,7 +439,7 @@ def section_dict(cfg, name: str) -> dict:
     """One stage's resolved section as a plain dict (what a rule's ``params:`` carries)."""
     from omegaconf import OmegaConf
 
-    return OmegaConf.to_container(cfg[name], resolve=True)
+    return OmegaConf.to_container(cfg[name], resolve=True, enum_to_str=True)
 
 
 def load_config_object(overrides: list[str] | None = None) -> Config:

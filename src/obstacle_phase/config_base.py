@@ -1,11 +1,13 @@
 """Helpers shared by every stage's structured config. No Hydra import: the estimator's config uses this too.
 
 A field is declared with its rules: ``name: float = param(0.05, doc="...", gt=0, le=1)`` (:func:`param`, a
-``dataclasses.field`` whose metadata holds ``doc``, ``ge``/``gt``/``le``/``lt``, ``in`` (the string options:
-a tuple of the accepted values), ``min_len``/``max_len`` of a text and, for lists, ``min_items``/
-``max_items``; bounds and choices of a list apply to each item). A section's ``__post_init__``
-calls :func:`validate` (the one generic check: finite numbers, bounds, choices, list sizes), then
-:func:`check` for the rules that relate two fields. Types are enforced by OmegaConf at compose time; the rules
+``dataclasses.field`` whose metadata holds ``doc``, ``ge``/``gt``/``le``/``lt``, ``min_len``/``max_len`` of a
+text and, for lists, ``min_items``/``max_items``; bounds of a list apply to each item). A string option is an
+:class:`enum.StrEnum` (member names equal to their values, so that ``key=value`` overrides, YAML and plain
+string comparisons keep working) and the field is annotated with it: its choices are the enum's values, in
+one place (``in`` rules are derived from the annotation; a plain string of a valid value is turned into the
+member). A section's ``__post_init__`` calls :func:`validate` (the one generic check: finite numbers, bounds,
+choices, list sizes), then :func:`check` for the rules that relate two fields. Types are enforced by OmegaConf at compose time; the rules
 when the composed config becomes objects (``OmegaConf.to_object``), which
 :func:`obstacle_phase.config.compose_config` does, so a bad value fails at compose time with the field's full
 name. The ``doc`` strings are written as comments into the generated ``conf/*/default.yaml``.
@@ -14,9 +16,15 @@ name. The ``doc`` strings are written as comments into the generated ``conf/*/de
 from __future__ import annotations
 
 import dataclasses
+import enum
+import functools
 import math
 import numbers
+import types
+import typing
 from typing import Any, TypeVar
+
+import numpy as np
 
 from obstacle_phase.errors import ConfigError
 
@@ -36,7 +44,12 @@ def param(default: Any = _MISSING, *, factory=None, doc: str = "", **rules: Any)
 
 
 def plain(x: Any) -> Any:
-    """``x`` with NumPy scalars and arrays as Python values (so that messages never show ``np.float64(...)``)."""
+    """``x`` with NumPy scalars and arrays as Python values and enum members as their values (so that messages
+    never show ``np.float64(...)`` or ``<Method.estimator: ...>``)."""
+    if isinstance(x, enum.Enum):
+        return x.value
+    if isinstance(x, dict):
+        return {plain(k): plain(v) for k, v in x.items()}
     if hasattr(x, "tolist") and callable(x.tolist):
         return x.tolist()
     if isinstance(x, (list, tuple)):
@@ -81,15 +94,59 @@ def _item_ok(x: Any, meta: dict) -> bool:
             and ("le" not in meta or x <= meta["le"]) and ("lt" not in meta or x < meta["lt"]))
 
 
+@functools.cache
+def field_types(cls: type) -> dict[str, Any]:
+    """The resolved annotations of dataclass ``cls`` (``from __future__ import annotations`` leaves strings)."""
+    try:
+        return typing.get_type_hints(cls)
+    except Exception:  # noqa: BLE001  # pragma: no cover - a forward ref we cannot resolve: no enum rules
+        return {}
+
+
+def option_enum(tp: Any) -> tuple[type[enum.Enum] | None, bool]:
+    """``(Enum, is_list)`` when ``tp`` is an enum or a list of one, else ``(None, is_list)``."""
+    is_list = typing.get_origin(tp) in (list, tuple)
+    if is_list and typing.get_args(tp):
+        tp = typing.get_args(tp)[0]
+    if isinstance(tp, type) and issubclass(tp, enum.Enum):
+        return tp, is_list
+    return None, is_list
+
+
+def rules_of(cls: type, f: dataclasses.Field) -> dict:
+    """The field's rules, with ``in`` derived from its enum annotation."""
+    choices, _ = option_enum(field_types(cls).get(f.name))
+    if choices is None:
+        return dict(f.metadata)
+    return {**f.metadata, "in": tuple(m.value for m in choices)}
+
+
+def _to_member(choices: type[enum.Enum], x: Any) -> Any:
+    if isinstance(x, str) and not isinstance(x, choices) and x in choices._value2member_map_:
+        return choices(x)
+    return x
+
+
 def validate(obj: Any, section: str) -> None:
     """Check every :func:`param` field of dataclass ``obj`` against its rules; :class:`ConfigError`
-    ``"<section>.<field>: expected <rules>, got <value>"`` for the first that breaks one."""
+    ``"<section>.<field>: expected <rules>, got <value>"`` for the first that breaks one. A string option given
+    as a plain string of a valid value becomes the enum member."""
+    cls = type(obj)
     for f in dataclasses.fields(obj):
-        meta = f.metadata
-        if not any(k in meta for k in _RULES) and f.type not in ("float", float):
+        meta = rules_of(cls, f)
+        tp = field_types(cls).get(f.name)
+        if not any(k in meta for k in _RULES) and tp not in (float, bool, int, str) and not _optional(tp):
             continue
         v = getattr(obj, f.name)
+        choices, _ = option_enum(field_types(cls).get(f.name))
+        if choices is not None:
+            v = [_to_member(choices, x) for x in v] if isinstance(v, (list, tuple)) else _to_member(choices, v)
+            setattr(obj, f.name, v)
         name = f"{section}.{f.name}" if section else f.name
+        if v is None and _optional(tp):
+            continue
+        if not _type_ok(v, tp):
+            raise ConfigError(f"{name}: expected {type_expectation(tp, meta)}, got {plain(v)!r}")
         if isinstance(v, (list, tuple)):
             n = len(v)
             ok = ("min_items" not in meta or n >= meta["min_items"]) and (
@@ -99,6 +156,59 @@ def validate(obj: Any, section: str) -> None:
         elif not _item_ok(v, meta):
             raise ConfigError(f"{name}: expected {expectation(meta) if meta else 'a finite number'}, "
                               f"got {plain(v)!r}")
+
+
+def _optional(tp: Any) -> bool:
+    return typing.get_origin(tp) in (typing.Union, types.UnionType) and type(None) in typing.get_args(tp)
+
+
+def _scalar_ok(x: Any, tp: Any) -> bool:
+    if tp is bool:
+        return isinstance(x, (bool, np.bool_))  # a NumPy bool counts (a flag computed with NumPy)
+    if tp is int:
+        return (isinstance(x, numbers.Integral) and not isinstance(x, bool)) or (
+            isinstance(x, float) and x.is_integer())
+    if tp is float:
+        return isinstance(x, numbers.Real) and not isinstance(x, bool)
+    if tp is str or (isinstance(tp, type) and issubclass(tp, enum.Enum)):
+        return isinstance(x, str)
+    return True
+
+
+def _type_ok(v: Any, tp: Any) -> bool:
+    """``v`` has the plain type annotation ``tp`` asks for (bool, int, float, str, an enum, a list of those,
+    optional); other annotations (dicts, nested sections) are checked by their own rules."""
+    if tp is None:
+        return True
+    args = [a for a in typing.get_args(tp) if a is not type(None)]
+    if _optional(tp):
+        return v is None or _type_ok(v, args[0])
+    if typing.get_origin(tp) in (list, tuple):
+        return isinstance(v, (list, tuple)) and all(_scalar_ok(x, args[0]) for x in v) if args else True
+    return _scalar_ok(v, tp)
+
+
+#: how a value of each plain type is named in a wrong-type message
+_KINDS = {bool: "true or false", int: "an integer", float: "a finite number", str: "a text"}
+
+
+def type_expectation(tp: Any, meta: dict) -> str:
+    """What a value of annotation ``tp`` with rules ``meta`` must be, in words (for a wrong-type message)."""
+    choices, is_list = option_enum(tp)
+    if choices is not None:
+        return expectation({**meta, "in": tuple(m.value for m in choices)}, is_list)
+    args = [a for a in typing.get_args(tp) if a is not type(None)]
+    optional = typing.get_origin(tp) in (typing.Union, types.UnionType) and type(None) in typing.get_args(tp)
+    item = args[0] if (is_list or optional) and args else tp
+    kind = _KINDS.get(item, "a value")
+    text = expectation(meta, is_list)
+    if "a finite number" in text:
+        text = text.replace("a finite number", kind)
+    elif is_list:
+        text += f", each {kind}" if "each" not in text else ""
+    elif text == "a value":
+        text = kind
+    return text + (" or null" if optional else "")
 
 
 def check(ok: bool, section: str, name: str, expected: str, got: Any) -> None:
@@ -125,7 +235,7 @@ def from_dict(cls: type[T], values: dict | None) -> T:
     if unknown:
         raise ConfigError(f"{cls.__name__}: unknown field(s) {sorted(unknown)}; expected some of {sorted(names)}")
     kwargs = {}
-    hints = _type_hints(cls)
+    hints = field_types(cls)
     for key, val in values.items():
         typ = hints.get(key)
         if dataclasses.is_dataclass(typ) and isinstance(val, dict):
@@ -141,15 +251,6 @@ def from_dict(cls: type[T], values: dict | None) -> T:
     return cls(**kwargs)
 
 
-def _type_hints(cls: type) -> dict:
-    import typing
-
-    try:
-        return typing.get_type_hints(cls)
-    except Exception:  # noqa: BLE001  # pragma: no cover - forward refs we cannot resolve: fall back to plain dicts
-        return {}
-
-
 def to_dict(obj: Any) -> dict:
-    """A config dataclass as a plain, YAML/JSON-friendly dict."""
-    return dataclasses.asdict(obj)
+    """A config dataclass as a plain, YAML/JSON-friendly dict (enum members as their values)."""
+    return plain(dataclasses.asdict(obj))

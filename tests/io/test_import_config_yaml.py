@@ -26,11 +26,11 @@ def test_a_wrong_type_names_the_file_and_the_field(tmp_path, text, field):
     f.write_text(text, encoding="utf-8")
     with pytest.raises(RecordingError) as exc:
         load_import_config(f)
-    assert str(exc.value).startswith(f"{f}: field {field}: expected a finite number, got ")
+    assert str(exc.value).startswith(f"{f}: import.{field}: expected a finite number, got ")
 
 
 def test_a_number_out_of_range_still_names_the_field(tmp_path):
     f = tmp_path / "import.yaml"
     f.write_text("ahrs_gain: 5e0\n", encoding="utf-8")
-    with pytest.raises(RecordingError, match=r"import\.ahrs_gain: expected in \(0, 1\), got 5\.0"):
+    with pytest.raises(RecordingError, match=r"import\.ahrs_gain: expected a finite number > 0 and < 1, got 5\.0"):
         load_import_config(f)

@@ -103,7 +103,7 @@ def test_marker_map_from_yaml_overrides_one_marker(tmp_path):
     assert not np.isnan(d.markers.xyz_mm[0, M["L_MALLEOLUS"]]).any()
     bad = tmp_path / "bad.yaml"
     bad.write_text("ahrs_gain: 5\n")
-    with pytest.raises(RecordingError, match=r"bad\.yaml: import\.ahrs_gain: expected in \(0, 1\)"):
+    with pytest.raises(RecordingError, match=r"bad\.yaml: import\.ahrs_gain: expected a finite number > 0 and < 1"):
         load_import_config(bad)
 
 

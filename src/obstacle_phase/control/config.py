@@ -6,12 +6,21 @@ scale (leg ~850-900 mm, crossing swings 0.6-0.9 s); a user sets at least ``leg_l
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from obstacle_phase.config_base import check
+from obstacle_phase.config_base import check, param, validate
 from obstacle_phase.phase.config import PhaseConfig
+
+
+class Trigger(enum.StrEnum):
+    """How a crossing is announced (``ControllerConfig.trigger``)."""
+
+    flag = "flag"
+    ankle = "ankle"
+    both = "both"
 
 
 def normative_level_swing(n: int = 101) -> tuple[np.ndarray, np.ndarray]:
@@ -42,100 +51,79 @@ def _level_knee() -> list[float]:
     return [float(x) for x in normative_level_swing()[1]]
 
 
+#: knee set points are knee angles in this range, degrees
+_KNEE = {"ge": -10.0, "le": 120.0}
+
+
 @dataclass
 class ControllerConfig:
     # --- the wearer ---
-    #: leg length, mm (the predictor's input; the clinical ASIS-malleolus measure)
-    leg_length_mm: float = 870.0
+    leg_length_mm: float = param(870.0, doc="leg length, mm (the predictor's input; the clinical ASIS-malleolus "
+                                 "measure)", gt=0.0, le=3000.0)
 
     # --- crossing trigger ---
-    #: "flag" (the paper's assumption: the caller says a crossing comes, ``step(..., crossing_flag=True)``),
-    #: "ankle" (the sound ankle rising more than ``trigger_ankle_rise_mm`` above its ground level) or "both"
-    trigger: str = "both"
-    #: automatic trigger: the sound ankle's rise above ground that marks an obstacle step, mm. Level walking
-    #: lifts the malleolus well under this; a crossing of a 150-300 mm obstacle lifts it 300-500 mm
-    trigger_ankle_rise_mm: float = 200.0
-    #: the sound ankle counts as on the ground within this of its ground level, mm
-    ankle_ground_tolerance_mm: float = 15.0
-    #: the sound ankle has landed once its height moves slower than this ...
-    ankle_still_speed_mm_s: float = 100.0
-    #: ... for this long, s (and is below half its peak rise)
-    ankle_still_s: float = 0.05
-    #: time constant of the ground level's tracking while on the ground, s
-    ankle_ground_tau_s: float = 1.0
-    #: a crossing armed by a trigger is dropped if no trailing swing starts within this, s
-    armed_timeout_s: float = 3.0
+    trigger: Trigger = param(Trigger.both, doc="flag (the paper's assumption: the caller says a crossing comes, "
+                             "step(..., crossing_flag=True)), ankle (the sound ankle rising more than "
+                             "trigger_ankle_rise_mm above its ground level) or both")
+    trigger_ankle_rise_mm: float = param(200.0, doc="automatic trigger: the sound ankle's rise above ground that "
+                                         "marks an obstacle step, mm. Level walking lifts the malleolus well "
+                                         "under this; a crossing of a 150-300 mm obstacle lifts it 300-500 mm",
+                                         gt=0.0, le=3000.0)
+    ankle_ground_tolerance_mm: float = param(15.0, doc="the sound ankle counts as on the ground within this of "
+                                             "its ground level, mm", gt=0.0, le=3000.0)
+    ankle_still_speed_mm_s: float = param(100.0, doc="the sound ankle has landed once its height moves slower "
+                                          "than this ...", gt=0.0, le=1e5)
+    ankle_still_s: float = param(0.05, doc="... for this long, s (and is below half its peak rise)", ge=0.0,
+                                 le=60.0)
+    ankle_ground_tau_s: float = param(1.0, doc="time constant of the ground level's tracking while on the "
+                                      "ground, s", gt=0.0, le=3600.0)
+    armed_timeout_s: float = param(3.0, doc="a crossing armed by a trigger is dropped if no trailing swing "
+                                   "starts within this, s", gt=0.0, le=3600.0)
 
     # --- the predictor's inputs at crossing entry (as segmentation cuts them) ---
-    #: the pre-angle window is this share of the expected crossing swing, before the swing's onset
-    pre_fraction: float = 0.2
-    #: expected crossing swing duration, s (sets the pre-angle window's length: pre_fraction times this)
-    expected_crossing_swing_s: float = 0.72
-    #: samples of the thigh kept before the onset and replayed into the new estimator at entry, s
-    entry_replay_s: float = 0.15
+    pre_fraction: float = param(0.2, doc="the pre-angle window is this share of the expected crossing swing, "
+                                "before the swing's onset", gt=0.0, lt=1.0)
+    expected_crossing_swing_s: float = param(0.72, doc="expected crossing swing duration, s (sets the pre-angle "
+                                             "window's length: pre_fraction times this)", gt=0.0, le=60.0)
+    entry_replay_s: float = param(0.15, doc="samples of the thigh kept before the onset and replayed into the "
+                                  "new estimator at entry, s", gt=0.0, le=60.0)
 
     # --- swings ---
-    #: a swing onset counts once the thigh has risen this far above the onset's minimum, deg (a plateau's
-    #: wiggle in stance is not a swing); the swing still starts at the minimum
-    swing_confirm_rise_deg: float = 8.0
-    #: an onset not confirmed within this is dropped and the search starts again, s
-    swing_confirm_max_s: float = 0.3
-    #: a level swing ends when the thigh has fallen this far below its swing maximum (terminal swing: the
-    #: thigh extends toward heel strike; a stance wobble that rose past the confirmation ends at once), deg
-    level_end_drop_deg: float = 3.0
-    #: a swing ends when its progress reaches this
-    end_progress: float = 0.98
-    #: ... or after this long since its onset, s (level walking / crossing)
-    max_level_swing_s: float = 1.2
-    max_crossing_swing_s: float = 1.6
-    #: level-walking swing references for the phase-portrait estimator (thigh minimum .. heel strike), deg
-    level_thigh_deg: list[float] = field(default_factory=_level_thigh)
-    level_knee_deg: list[float] = field(default_factory=_level_knee)
-    #: duration of the level-walking reference swing, s
-    level_swing_s: float = 0.45
+    swing_confirm_rise_deg: float = param(8.0, doc="a swing onset counts once the thigh has risen this far above "
+                                          "the onset's minimum, deg (a plateau's wiggle in stance is not a "
+                                          "swing); the swing still starts at the minimum", ge=0.0, le=180.0)
+    swing_confirm_max_s: float = param(0.3, doc="an onset not confirmed within this is dropped and the search "
+                                       "starts again, s", gt=0.0, le=60.0)
+    level_end_drop_deg: float = param(3.0, doc="a level swing ends when the thigh has fallen this far below its "
+                                      "swing maximum (terminal swing: the thigh extends toward heel strike; a "
+                                      "stance wobble that rose past the confirmation ends at once), deg",
+                                      gt=0.0, le=180.0)
+    end_progress: float = param(0.98, doc="a swing ends when its progress reaches this", gt=0.0, le=1.0)
+    max_level_swing_s: float = param(1.2, doc="... or after this long since its onset, s (level walking)",
+                                     gt=0.0, le=60.0)
+    max_crossing_swing_s: float = param(1.6, doc="... or after this long since its onset, s (crossing)", gt=0.0,
+                                        le=60.0)
+    level_thigh_deg: list[float] = param(factory=_level_thigh, doc="level-walking swing reference for the "
+                                         "phase-portrait estimator (thigh minimum .. heel strike), deg",
+                                         ge=-360.0, le=360.0, min_items=8, max_items=100000)
+    level_knee_deg: list[float] = param(factory=_level_knee, doc="the knee of the level-walking swing "
+                                        "reference, deg", ge=-360.0, le=360.0, min_items=2, max_items=100000)
+    level_swing_s: float = param(0.45, doc="duration of the level-walking reference swing, s", gt=0.0, le=60.0)
 
     # --- set points and faults ---
-    #: knee set point in stance, deg
-    stance_knee_deg: float = 5.0
-    #: knee set point held on a fault, deg (extended: the leg can bear weight)
-    safe_knee_deg: float = 5.0
-    #: a fault is raised when no valid estimate has come for this long, s
-    max_invalid_s: float = 0.1
-    #: a fault is held at least this long before the controller returns to stance, s
-    fault_hold_s: float = 0.5
+    stance_knee_deg: float = param(5.0, doc="knee set point in stance, deg", **_KNEE)
+    safe_knee_deg: float = param(5.0, doc="knee set point held on a fault, deg (extended: the leg can bear "
+                                 "weight)", **_KNEE)
+    max_invalid_s: float = param(0.1, doc="a fault is raised when no valid estimate has come for this long, s",
+                                 gt=0.0, le=60.0)
+    fault_hold_s: float = param(0.5, doc="a fault is held at least this long before the controller returns to "
+                                "stance, s", ge=0.0, le=3600.0)
 
     #: the progress estimator's config (both the crossing estimator and the level-walking baseline)
     phase: PhaseConfig = field(default_factory=PhaseConfig)
 
     def __post_init__(self) -> None:
         s = "control"
-        check(self.leg_length_mm > 0, s, "leg_length_mm", "> 0", self.leg_length_mm)
-        check(self.trigger in ("flag", "ankle", "both"), s, "trigger", "'flag', 'ankle' or 'both'", self.trigger)
+        validate(self, s)
         check(self.trigger_ankle_rise_mm > self.ankle_ground_tolerance_mm, s, "trigger_ankle_rise_mm",
               "> ankle_ground_tolerance_mm", self.trigger_ankle_rise_mm)
-        check(self.ankle_ground_tolerance_mm > 0, s, "ankle_ground_tolerance_mm", "> 0",
-              self.ankle_ground_tolerance_mm)
-        check(self.ankle_ground_tau_s > 0, s, "ankle_ground_tau_s", "> 0", self.ankle_ground_tau_s)
-        check(self.armed_timeout_s > 0, s, "armed_timeout_s", "> 0", self.armed_timeout_s)
-        check(0 < self.pre_fraction < 1, s, "pre_fraction", "in (0, 1)", self.pre_fraction)
-        check(self.expected_crossing_swing_s > 0, s, "expected_crossing_swing_s", "> 0",
-              self.expected_crossing_swing_s)
-        check(self.entry_replay_s > 0, s, "entry_replay_s", "> 0", self.entry_replay_s)
-        check(0 < self.end_progress <= 1, s, "end_progress", "in (0, 1]", self.end_progress)
-        check(self.ankle_still_speed_mm_s > 0, s, "ankle_still_speed_mm_s", "> 0", self.ankle_still_speed_mm_s)
-        check(self.ankle_still_s >= 0, s, "ankle_still_s", ">= 0", self.ankle_still_s)
-        check(self.swing_confirm_rise_deg >= 0, s, "swing_confirm_rise_deg", ">= 0", self.swing_confirm_rise_deg)
-        check(self.swing_confirm_max_s > 0, s, "swing_confirm_max_s", "> 0", self.swing_confirm_max_s)
-        check(self.level_end_drop_deg > 0, s, "level_end_drop_deg", "> 0", self.level_end_drop_deg)
-        check(self.max_level_swing_s > 0, s, "max_level_swing_s", "> 0", self.max_level_swing_s)
-        check(self.max_crossing_swing_s > 0, s, "max_crossing_swing_s", "> 0", self.max_crossing_swing_s)
-        check(len(self.level_thigh_deg) >= 8 and len(self.level_knee_deg) >= 2
-              and bool(np.all(np.isfinite(self.level_thigh_deg))) and bool(np.all(np.isfinite(self.level_knee_deg))),
-              s, "level_thigh_deg", "finite lists (>= 8 thigh, >= 2 knee values)",
-              (len(self.level_thigh_deg), len(self.level_knee_deg)))
-        check(self.level_swing_s > 0, s, "level_swing_s", "> 0", self.level_swing_s)
-        check(self.max_invalid_s > 0, s, "max_invalid_s", "> 0", self.max_invalid_s)
-        check(self.fault_hold_s >= 0, s, "fault_hold_s", ">= 0", self.fault_hold_s)
-        for name in ("stance_knee_deg", "safe_knee_deg"):
-            v = getattr(self, name)
-            check(-10.0 <= v <= 120.0, s, name, "a knee angle in [-10, 120] deg", v)

@@ -15,10 +15,10 @@ This is not a stage of the workflow, so it is not part of :class:`obstacle_phase
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
-from obstacle_phase.config_base import check, from_dict
+from obstacle_phase.config_base import check, from_dict, param, validate
 from obstacle_phase.errors import ConfigError, RecordingError
 from obstacle_phase.io.recording import MARKERS
 
@@ -46,31 +46,39 @@ def _default_knee_clusters() -> dict[str, dict[str, list[str]]]:
             for s in ("R", "L")}
 
 
+#: the limits every name of the import config keeps to (marker names, tracked points)
+_NAME = {"min_len": 1, "max_len": 200}
+
+
 @dataclass
 class ImportConfig:
-    #: canonical marker name -> the lab names it may carry, highest priority first. Matching ignores case,
-    #: '.', '_', '-' and spaces, and a c3d 'Subject:' prefix.
-    marker_aliases: dict[str, list[str]] = field(default_factory=_default_aliases)
-    #: side ("R"/"L") -> {"thigh": [...], "shank": [...]} cluster marker names (matched like marker_aliases)
-    knee_clusters: dict[str, dict[str, list[str]]] = field(default_factory=_default_knee_clusters)
-    #: the sound-ankle sensor's tracked point in a BIDS IMU file, first found wins
-    imu_tracked_points: list[str] = field(default_factory=lambda: ["rightAnkle", "rAnkle", "right_ankle",
-                                                                   "rightFoot", "rFoot"])
-    #: Madgwick filter gain (ahrs.filters.Madgwick; 0.033 is Madgwick 2010's value for IMU-only use)
-    ahrs_gain: float = 0.033
-    #: seconds of samples at the start of an IMU export averaged to initialise the tilt from gravity
-    #: (trials start with the subject standing still)
-    ahrs_init_s: float = 0.2
-    #: gravity removed from the global-frame acceleration (m/s^2, on z of ENU)
-    gravity_mps2: float = 9.81
-    #: rate of an Xsens export whose header states none and has no SampleTimeFine, Hz (None: such a file is
-    #: an error). MT Manager 2022 Awinda exports have no rate line; the awinda-obstacle-laps set is 40 Hz.
-    imu_rate_hz: float | None = None
-    #: tolerance between the .trc Time column and Frame#/DataRate, in frames (the column is rounded)
-    trc_time_tolerance_frames: float = 0.5
+    marker_aliases: dict[str, list[str]] = param(factory=_default_aliases, doc="canonical marker name -> the lab "
+                                                 "names it may carry, highest priority first. Matching ignores "
+                                                 "case, '.', '_', '-' and spaces, and a c3d 'Subject:' prefix")
+    knee_clusters: dict[str, dict[str, list[str]]] = param(factory=_default_knee_clusters, doc="side (R/L) -> "
+                                                           "{thigh: [...], shank: [...]} cluster marker names "
+                                                           "(matched like marker_aliases)")
+    imu_tracked_points: list[str] = param(factory=lambda: ["rightAnkle", "rAnkle", "right_ankle", "rightFoot",
+                                                           "rFoot"],
+                                          doc="the sound-ankle sensor's tracked point in a BIDS IMU file, first "
+                                          "found wins", min_items=1, max_items=1000, **_NAME)
+    ahrs_gain: float = param(0.033, doc="Madgwick filter gain (ahrs.filters.Madgwick; 0.033 is Madgwick 2010's "
+                             "value for IMU-only use)", gt=0.0, lt=1.0)
+    ahrs_init_s: float = param(0.2, doc="seconds of samples at the start of an IMU export averaged to "
+                               "initialise the tilt from gravity (trials start with the subject standing still)",
+                               ge=0.0, le=3600.0)
+    gravity_mps2: float = param(9.81, doc="gravity removed from the global-frame acceleration (m/s^2, on z of "
+                                "ENU)", gt=9.0, lt=10.5)
+    imu_rate_hz: float | None = param(None, doc="rate of an Xsens export whose header states none and has no "
+                                      "SampleTimeFine, Hz (None: such a file is an error). MT Manager 2022 Awinda "
+                                      "exports have no rate line; the awinda-obstacle-laps set is 40 Hz", gt=0.0,
+                                      le=10000.0)
+    trc_time_tolerance_frames: float = param(0.5, doc="tolerance between the .trc Time column and "
+                                             "Frame#/DataRate, in frames (the column is rounded)", gt=0.0, le=1.0)
 
     def __post_init__(self) -> None:
         s = "import"
+        validate(self, s)
         check(isinstance(self.marker_aliases, dict), s, "marker_aliases", "a mapping", self.marker_aliases)
         unknown = sorted(set(self.marker_aliases) - set(MARKERS))
         check(not unknown, s, "marker_aliases", f"keys among {list(MARKERS)}", unknown)
@@ -80,17 +88,10 @@ class ImportConfig:
             check(isinstance(names, list) and len(names) > 0 and all(isinstance(n, str) and n for n in names),
                   s, f"marker_aliases.{m}", "a non-empty list of names", names)
         check(isinstance(self.knee_clusters, dict) and set(self.knee_clusters) == {"R", "L"}
-              and all(isinstance(v, dict) and set(v) == {"thigh", "shank"} for v in self.knee_clusters.values()),
+              and all(isinstance(v, dict) and set(v) == {"thigh", "shank"}
+                      and all(isinstance(n, list) and all(isinstance(x, str) for x in n) for n in v.values())
+                      for v in self.knee_clusters.values()),
               s, "knee_clusters", "R and L, each with thigh and shank lists of names", self.knee_clusters)
-        check(isinstance(self.imu_tracked_points, list) and len(self.imu_tracked_points) > 0, s,
-              "imu_tracked_points", "a non-empty list of names", self.imu_tracked_points)
-        check(0 < self.ahrs_gain < 1, s, "ahrs_gain", "in (0, 1)", self.ahrs_gain)
-        check(self.ahrs_init_s >= 0, s, "ahrs_init_s", ">= 0", self.ahrs_init_s)
-        check(9.0 < self.gravity_mps2 < 10.5, s, "gravity_mps2", "in (9, 10.5) m/s^2", self.gravity_mps2)
-        check(self.imu_rate_hz is None or self.imu_rate_hz > 0, s, "imu_rate_hz", "None or > 0 Hz",
-              self.imu_rate_hz)
-        check(0 < self.trc_time_tolerance_frames <= 1, s, "trc_time_tolerance_frames", "in (0, 1]",
-              self.trc_time_tolerance_frames)
 
 
 def load_import_config(path: str | os.PathLike | None = None) -> ImportConfig:
@@ -113,7 +114,7 @@ def load_import_config(path: str | os.PathLike | None = None) -> ImportConfig:
         raise RecordingError(f"{path}: file: expected a mapping of ImportConfig fields, got {type(values).__name__}")
     if "marker_aliases" in values:
         if not isinstance(values["marker_aliases"], dict):
-            raise RecordingError(f"{path}: field marker_aliases: expected a mapping canonical name -> list of "
+            raise RecordingError(f"{path}: import.marker_aliases: expected a mapping canonical name -> list of "
                                  f"names, got {values['marker_aliases']!r}")
         aliases = _default_aliases()
         for k, v in values["marker_aliases"].items():
@@ -147,6 +148,6 @@ def _numbers(values: dict, path: Path) -> dict:
             except ValueError:
                 pass
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
-            raise RecordingError(f"{path}: field {f.name}: expected a finite number, got {v!r}")
+            raise RecordingError(f"{path}: import.{f.name}: expected a finite number, got {v!r}")
         out[f.name] = float(v)
     return out

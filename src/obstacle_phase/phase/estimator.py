@@ -66,7 +66,7 @@ Where this departs from the paper or METHOD (METHOD is followed where the two di
 - Case 2's x runs l1 + 1 .. 2 toward the sequence (so T_lin meets it at b); the paper does not say.
 - Swing onset (METHOD: "the trailing thigh starts to rise from its minimum"): confirmed when the thigh has
   stayed ``max(onset_rise_deg, onset_noise_factor sigma)`` above its running minimum for
-  ``onset_confirm_samples`` samples, sigma estimated online (:mod:`obstacle_phase.phase.onset`); CS starts at
+  ``onset_confirm_s`` seconds, sigma estimated online (:mod:`obstacle_phase.phase.onset`); CS starts at
   the minimum sample, so the delay costs a few updates at progress 0 (the worst updates of the exact case,
   3-5 %), never a shifted CS. A fall of the recent samples well below the start early in the swing restarts
   the search (a false onset).
@@ -292,7 +292,7 @@ class PhaseEstimator:
         self._long_consecutive = int(c.long_consecutive_updates)
         self._long_window = int(c.long_window_samples)
         self._rescan_cost = float(c.rescan_cost_deg)
-        self._recent_q = int(c.onset_confirm_samples) - 1
+        self._recent_q = int(c.restart_mean_samples) - 1
         self._gate = SampleGate.from_config(c)
         self._max_gap = float(c.max_gap_s)
         self.reset()

@@ -179,7 +179,7 @@ class OnsetDetector:
     @classmethod
     def from_config(cls, c) -> OnsetDetector:
         """The detector of a :class:`~obstacle_phase.phase.config.PhaseConfig` (every onset field)."""
-        return cls(c.onset_rise_deg, c.onset_noise_factor, c.onset_confirm_samples, confirm_s=c.onset_confirm_s,
+        return cls(c.onset_rise_deg, c.onset_noise_factor, confirm_s=c.onset_confirm_s,
                    smooth_s=c.onset_smooth_s, min_slope_deg_s=c.onset_min_slope_deg_s,
                    slope_noise_factor=c.onset_slope_noise_factor, fast_smooth_s=c.onset_fast_smooth_s,
                    fast_slope_noise_factor=c.onset_fast_slope_noise_factor)

@@ -258,7 +258,7 @@ class ProgressTracker:
         cap = int(c.max_swing_samples)
         self._t_buf = np.empty(cap)
         self._v_buf = np.empty(cap)
-        self._recent_q = int(c.onset_confirm_samples) - 1
+        self._recent_q = int(c.restart_mean_samples) - 1
         self._max_gap = float(c.max_gap_s)
         self.reset()
         _warm_up(self)

@@ -12,25 +12,43 @@ nothing is skipped in either mode); the reproducibility tests pin ``rate.latency
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import enum
+from dataclasses import dataclass
 
 from obstacle_phase.config_base import check, param, validate
 
-#: the estimator, the tracker (issue 11) and the paper's unmeasured baselines (METHOD section 7), by the names the tables use
-METHODS = ("estimator", "tracker", "time_based", "piecewise_linear", "phase_portrait")
-LATENCY_MODES = ("measured", "fixed")
+
+class Method(enum.StrEnum):
+    """The estimator, the tracker (issue 11) and the paper's unmeasured baselines (METHOD section 7), by the
+    names the tables use."""
+
+    estimator = "estimator"
+    tracker = "tracker"
+    time_based = "time_based"
+    piecewise_linear = "piecewise_linear"
+    phase_portrait = "phase_portrait"
 
 
-def _methods() -> list[str]:
-    return list(METHODS)
+class LatencyMode(enum.StrEnum):
+    """measured: the estimator's own latency decides what it sees (the paper's method); fixed: a fixed latency."""
+
+    measured = "measured"
+    fixed = "fixed"
 
 
-def _check_common(s: str, methods: list[str], tolerance: float, latency_mode: str, fixed_latency_s: float):
-    check(len(methods) >= 1 and set(methods) <= set(METHODS) and "estimator" in methods, s, "methods",
-          f"a list of {list(METHODS)} including 'estimator'", methods)
-    check(0 < tolerance < 1, s, "tolerance", "in (0, 1)", tolerance)
-    check(latency_mode in LATENCY_MODES, s, "latency_mode", "'measured' or 'fixed'", latency_mode)
-    check(fixed_latency_s >= 0, s, "fixed_latency_s", ">= 0", fixed_latency_s)
+class ReferenceKind(enum.StrEnum):
+    """The real-data experiment's references (``real.references``)."""
+
+    loo_mean = "loo_mean"
+    loo_perturbed = "loo_perturbed"
+
+
+METHODS = tuple(m.value for m in Method)
+LATENCY_MODES = tuple(m.value for m in LatencyMode)
+
+
+def _methods() -> list[Method]:
+    return list(Method)
 
 
 #: the largest sampling rate a simulation streams at, Hz (a rate sets the samples held in memory)
@@ -46,12 +64,12 @@ class RateConfig:
                                   le=MAX_RATE_HZ, min_items=1, max_items=100)
     tolerance: float = param(0.05, doc="share of updates within this absolute progress error counts as "
                              "accurate (5 % of the cycle)", gt=0.0, lt=1.0)
-    latency_mode: str = param("measured", doc="measured (the estimator's own latency decides what it sees, "
-                              "the paper's method) or fixed", **{"in": LATENCY_MODES})
+    latency_mode: LatencyMode = param(LatencyMode.measured, doc="measured (the estimator's own latency decides "
+                                      "what it sees, the paper's method) or fixed")
     fixed_latency_s: float = param(0.0005, doc="latency of every update when latency_mode=fixed, seconds",
                                    ge=0.0, le=1.0)
-    methods: list[str] = param(factory=_methods, doc="progress methods streamed (must include estimator)",
-                               min_items=1, max_items=len(METHODS), **{"in": METHODS})
+    methods: list[Method] = param(factory=_methods, doc="progress methods streamed (must include estimator)",
+                                  min_items=1, max_items=len(METHODS))
     stream_inputs: bool = param(True, doc="the network's inputs (sound-ankle IMU height, pre-thigh, onset "
                                 "knee) are sampled at the rate too and every model re-predicts (paper section "
                                 "IV streams IMU and joint data); false: predictions.npz as is")
@@ -74,12 +92,12 @@ class NoiseConfig:
     n_chunks: int = param(8, doc="the sweep's levels are split into this many chunks, each its own job",
                           ge=1, le=256)
     tolerance: float = param(0.05, doc="accuracy tolerance, share of the cycle", gt=0.0, lt=1.0)
-    latency_mode: str = param("fixed", doc="the sweep is about noise, so the latency is fixed by default "
-                              "(byte-identical tables on any machine)", **{"in": LATENCY_MODES})
+    latency_mode: LatencyMode = param(LatencyMode.fixed, doc="the sweep is about noise, so the latency is fixed "
+                                      "by default (byte-identical tables on any machine)")
     fixed_latency_s: float = param(0.0005, doc="latency of every update when latency_mode=fixed, seconds",
                                    ge=0.0, le=1.0)
-    methods: list[str] = param(factory=_methods, doc="progress methods streamed (must include estimator)",
-                               min_items=1, max_items=len(METHODS), **{"in": METHODS})
+    methods: list[Method] = param(factory=_methods, doc="progress methods streamed (must include estimator)",
+                                  min_items=1, max_items=len(METHODS))
     inset_sigma_deg: float = param(2.825, doc="Fig. 6's inset shows the worst match at this sigma (the nearest "
                                    "level of the sweep), degrees", ge=0.0, le=30.0)
 
@@ -114,83 +132,71 @@ class RealConfig:
       reports the value reached per reference kind (``ref_thigh_nrmse_pct``, ``ref_knee_nrmse_pct``).
     """
 
-    #: the Xu obstacle heights streamed (h0 is level walking, not a crossing)
-    heights_mm: list[int] = field(default_factory=lambda: [75, 150, 225, 300])
-    #: each trial's gait-cycle duration is drawn uniformly from this range, seconds (see the docstring)
-    cycle_duration_s_min: float = 1.1
-    cycle_duration_s_max: float = 1.6
-    #: sensor rates, each streamed at every noise level of rate_sigmas_deg, Hz
-    rates_hz: list[float] = field(default_factory=lambda: [25.0, 40.0, 50.0, 75.0, 100.0, 125.0, 150.0])
-    rate_sigmas_deg: list[float] = field(default_factory=lambda: [0.0, 1.0, 3.0])
-    #: noise levels on the streamed thigh at noise_rate_hz (the noise sweep's range 0-3 deg and rate, coarser
-    #: steps), degrees
-    sigmas_deg: list[float] = field(default_factory=lambda: [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0])
-    noise_rate_hz: float = 150.0
-    #: streamed trials per (subject, limb, height), drawn with the seed; the reference uses all the others
-    trials_per_group: int = 1
-    #: noise seeds per level and trial (the noise sweep's seeds_per_level, fewer allowed)
-    seeds_per_level: int = 1
-    #: reference kinds: "loo_mean" (leave-one-out mean of the same subject, limb and height) and
-    #: "loo_perturbed" (that mean perturbed as the network errs)
-    references: list[str] = field(default_factory=lambda: ["loo_mean", "loo_perturbed"])
-    #: perturbation of the reference, one draw per trial and joint: amplitude factor about the start value
-    #: N(1, sd), constant offset N(0, sd) deg, timing warp of the peak N(0, sd) share of the swing
-    perturb_amplitude_sd: float = 0.077
-    perturb_offset_sd_deg: float = 2.9
-    perturb_timing_sd: float = 0.038
-    #: reference length (points over the swing), as segment.out_length
-    reference_length: int = 100
-    #: subjects held out of every tuning decision and reported separately
-    held_out_subjects: list[str] = field(default_factory=lambda: ["AB07", "AB08"])
-    methods: list[str] = field(default_factory=_methods)
-    tolerance: float = 0.05
-    #: latency as in the rate simulation ("measured": the paper's method; "fixed": fixed_latency_s per
-    #: update). Fixed by default, as the noise sweep: on a loaded machine the measured mode let the load skip
-    #: up to 10 % of the estimator's 150 Hz samples (measured at 1938d22, load 7.6 on 2 cores), so the table
-    #: would depend on what else ran; the measured latency is still recorded
-    latency_mode: str = "fixed"
-    fixed_latency_s: float = 0.0005
-    #: the noise levels are split into this many jobs
-    n_chunks: int = 4
-    #: Awinda laps: a crossing stride's thigh peak exceeds this (level walking peaks at 20-40 deg), degrees
-    awinda_thigh_peak_min_deg: float = 45.0
-    #: ... and stays below this (larger peaks are artefacts), degrees
-    awinda_thigh_peak_max_deg: float = 100.0
-    #: ... and its knee flexes at least this much (standing leg lifts keep the knee near 40 deg; level swings
-    #: reach 60-66 deg in these laps), degrees
-    awinda_knee_peak_min_deg: float = 70.0
-    #: swing bounds are searched this far either side of the thigh / knee peak, s
-    awinda_window_s: float = 0.8
-    #: crossings whose thigh peaks are closer than this form one pass (its first leg leads), s
-    awinda_pass_gap_s: float = 2.5
+    heights_mm: list[int] = param(factory=lambda: [75, 150, 225, 300], doc="the Xu obstacle heights streamed "
+                                  "(h0 is level walking, not a crossing), mm", min_items=1, max_items=5,
+                                  **{"in": (0, 75, 150, 225, 300)})
+    cycle_duration_s_min: float = param(1.1, doc="each trial's gait-cycle duration is drawn uniformly from this "
+                                        "range, seconds (see the class docstring)", gt=0.0, le=60.0)
+    cycle_duration_s_max: float = param(1.6, doc="see cycle_duration_s_min", gt=0.0, le=60.0)
+    rates_hz: list[float] = param(factory=lambda: [25.0, 40.0, 50.0, 75.0, 100.0, 125.0, 150.0],
+                                  doc="sensor rates, each streamed at every noise level of rate_sigmas_deg, Hz",
+                                  gt=0.0, le=MAX_RATE_HZ, min_items=1, max_items=100)
+    rate_sigmas_deg: list[float] = param(factory=lambda: [0.0, 1.0, 3.0], doc="noise levels streamed at every "
+                                         "rate of rates_hz, degrees", ge=0.0, le=30.0, max_items=100)
+    sigmas_deg: list[float] = param(factory=lambda: [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0], doc="noise levels on "
+                                    "the streamed thigh at noise_rate_hz (the noise sweep's range 0-3 deg and "
+                                    "rate, coarser steps), degrees", ge=0.0, le=30.0, min_items=1,
+                                    max_items=MAX_NOISE_LEVELS)
+    noise_rate_hz: float = param(150.0, doc="sampling rate of the noise levels' streams, Hz", gt=0.0,
+                                 le=MAX_RATE_HZ)
+    trials_per_group: int = param(1, doc="streamed trials per (subject, limb, height), drawn with the seed; the "
+                                  "reference uses all the others", ge=1, le=1000)
+    seeds_per_level: int = param(1, doc="noise seeds per level and trial (the noise sweep's seeds_per_level, "
+                                 "fewer allowed)", ge=1, le=1000)
+    references: list[ReferenceKind] = param(factory=lambda: list(ReferenceKind), doc="reference kinds: loo_mean "
+                                            "(leave-one-out mean of the same subject, limb and height) and "
+                                            "loo_perturbed (that mean perturbed as the network errs)",
+                                            min_items=1, max_items=len(ReferenceKind))
+    perturb_amplitude_sd: float = param(0.077, doc="perturbation of the reference, one draw per trial and "
+                                        "joint: amplitude factor about the start value N(1, sd)", ge=0.0, le=10.0)
+    perturb_offset_sd_deg: float = param(2.9, doc="... constant offset N(0, sd), degrees", ge=0.0, le=180.0)
+    perturb_timing_sd: float = param(0.038, doc="... timing warp of the peak N(0, sd), share of the swing "
+                                     "(< 0.2: a monotone warp)", ge=0.0, lt=0.2)
+    reference_length: int = param(100, doc="reference length (points over the swing), as segment.out_length",
+                                  ge=8, le=10000)
+    held_out_subjects: list[str] = param(factory=lambda: ["AB07", "AB08"], doc="subjects held out of every "
+                                         "tuning decision and reported separately", min_len=1, max_len=200,
+                                         max_items=1000)
+    methods: list[Method] = param(factory=_methods, doc="progress methods streamed (must include estimator)",
+                                  min_items=1, max_items=len(METHODS))
+    tolerance: float = param(0.05, doc="accuracy tolerance, share of the cycle", gt=0.0, lt=1.0)
+    latency_mode: LatencyMode = param(LatencyMode.fixed, doc="latency as in the rate simulation (measured: the "
+                                      "paper's method; fixed: fixed_latency_s per update). Fixed by default, as "
+                                      "the noise sweep: on a loaded machine the measured mode let the load skip "
+                                      "up to 10 % of the estimator's 150 Hz samples (measured at 1938d22, load "
+                                      "7.6 on 2 cores), so the table would depend on what else ran; the "
+                                      "measured latency is still recorded")
+    fixed_latency_s: float = param(0.0005, doc="latency of every update when latency_mode=fixed, seconds",
+                                   ge=0.0, le=1.0)
+    n_chunks: int = param(4, doc="the noise levels are split into this many jobs", ge=1, le=256)
+    awinda_thigh_peak_min_deg: float = param(45.0, doc="Awinda laps: a crossing stride's thigh peak exceeds "
+                                             "this (level walking peaks at 20-40 deg), degrees", gt=0.0,
+                                             le=180.0)
+    awinda_thigh_peak_max_deg: float = param(100.0, doc="... and stays below this (larger peaks are "
+                                             "artefacts), degrees", gt=0.0, le=180.0)
+    awinda_knee_peak_min_deg: float = param(70.0, doc="... and its knee flexes at least this much (standing leg "
+                                            "lifts keep the knee near 40 deg; level swings reach 60-66 deg in "
+                                            "these laps), degrees", ge=0.0, le=180.0)
+    awinda_window_s: float = param(0.8, doc="swing bounds are searched this far either side of the thigh / knee "
+                                   "peak, s", gt=0.0, le=60.0)
+    awinda_pass_gap_s: float = param(2.5, doc="crossings whose thigh peaks are closer than this form one pass "
+                                     "(its first leg leads), s", gt=0.0, le=600.0)
 
     def __post_init__(self) -> None:
         s = "real"
-        check(len(self.heights_mm) >= 1 and set(self.heights_mm) <= {0, 75, 150, 225, 300}, s, "heights_mm",
-              "a non-empty list of 0, 75, 150, 225, 300", self.heights_mm)
-        check(0 < self.cycle_duration_s_min <= self.cycle_duration_s_max, s, "cycle_duration_s_min",
+        validate(self, s)
+        check(self.cycle_duration_s_min <= self.cycle_duration_s_max, s, "cycle_duration_s_min",
               "0 < min <= cycle_duration_s_max", self.cycle_duration_s_min)
-        check(len(self.rates_hz) >= 1 and all(r > 0 for r in self.rates_hz), s, "rates_hz",
-              "a non-empty list of rates > 0", self.rates_hz)
-        check(len(self.sigmas_deg) >= 1 and all(x >= 0 for x in self.sigmas_deg), s, "sigmas_deg",
-              "a non-empty list of sigmas >= 0", self.sigmas_deg)
-        check(all(x >= 0 for x in self.rate_sigmas_deg), s, "rate_sigmas_deg", "a list of sigmas >= 0",
-              self.rate_sigmas_deg)
-        check(self.noise_rate_hz > 0, s, "noise_rate_hz", "> 0", self.noise_rate_hz)
-        check(self.trials_per_group >= 1, s, "trials_per_group", "int >= 1", self.trials_per_group)
-        check(self.seeds_per_level >= 1, s, "seeds_per_level", "int >= 1", self.seeds_per_level)
-        check(len(self.references) >= 1 and set(self.references) <= {"loo_mean", "loo_perturbed"}, s,
-              "references", "a non-empty list of 'loo_mean', 'loo_perturbed'", self.references)
-        for name in ("perturb_amplitude_sd", "perturb_offset_sd_deg", "perturb_timing_sd"):
-            check(getattr(self, name) >= 0, s, name, ">= 0", getattr(self, name))
-        check(self.perturb_timing_sd < 0.2, s, "perturb_timing_sd", "< 0.2 (a monotone warp)",
-              self.perturb_timing_sd)
-        check(self.reference_length >= 8, s, "reference_length", "int >= 8", self.reference_length)
-        _check_common(s, self.methods, self.tolerance, self.latency_mode, self.fixed_latency_s)
-        check(self.n_chunks >= 1, s, "n_chunks", "int >= 1", self.n_chunks)
-        check(0 < self.awinda_thigh_peak_min_deg < self.awinda_thigh_peak_max_deg, s,
-              "awinda_thigh_peak_min_deg", "0 < min < awinda_thigh_peak_max_deg", self.awinda_thigh_peak_min_deg)
-        check(self.awinda_knee_peak_min_deg >= 0, s, "awinda_knee_peak_min_deg", ">= 0",
-              self.awinda_knee_peak_min_deg)
-        check(self.awinda_window_s > 0, s, "awinda_window_s", "> 0", self.awinda_window_s)
-        check(self.awinda_pass_gap_s > 0, s, "awinda_pass_gap_s", "> 0", self.awinda_pass_gap_s)
+        check("estimator" in self.methods, s, "methods", "a list including 'estimator'", self.methods)
+        check(self.awinda_thigh_peak_min_deg < self.awinda_thigh_peak_max_deg, s, "awinda_thigh_peak_min_deg",
+              "0 < min < awinda_thigh_peak_max_deg", self.awinda_thigh_peak_min_deg)
