@@ -11,10 +11,10 @@ import pandas as pd
 import pytest
 
 from obstacle_phase.config import SegmentConfig
+from obstacle_phase.model.data import load_dataset
 from obstacle_phase.segmentation import (
     SEGMENT_COLUMNS,
     detect_cycle,
-    load_dataset,
     segment_dataset,
     split_trials,
     swing_stream,

@@ -96,11 +96,11 @@ def default_data(cfg=None, cache_dir: Path | None = None):
 
     Returns
     -------
-    (dataset, segments_df, angles_df) : :class:`obstacle_phase.segmentation.Dataset`, the
+    (dataset, segments_df, angles_df) : :class:`obstacle_phase.model.data.Dataset`, the
     ``segments.parquet`` table and the ``angles.parquet`` table.
     """
     from obstacle_phase.config import Config
-    from obstacle_phase.segmentation import load_dataset
+    from obstacle_phase.model.data import load_dataset
 
     cfg = cfg if cfg is not None else Config()
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()

@@ -15,6 +15,7 @@ Detection is made robust for noisy recordings: the signals are smoothed (Savitzk
 fraction of a frame by a parabola through the smoothed samples. The arrays themselves are cut from the
 unsmoothed angles and resampled (linear interpolation on time) to fixed lengths.
 
+The arrays are a :class:`obstacle_phase.model.data.Dataset` (the container the model and search stages read).
 The train/test split is by trial, stratified by subject, drawn from ``stage_rng(seed, "split")`` and recorded
 in both outputs (``split`` column / array, ``split_seed``). Test trials are never seen by the search or
 training.
@@ -23,8 +24,7 @@ training.
 from __future__ import annotations
 
 import logging
-import zipfile
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +32,7 @@ import pandas as pd
 from scipy.signal import find_peaks, savgol_filter
 
 from obstacle_phase.errors import DataError
+from obstacle_phase.model.data import MATRICES, Dataset
 from obstacle_phase.rng import stage_rng
 
 log = logging.getLogger(__name__)
@@ -194,90 +195,6 @@ def split_trials(trial_ids: list[str], subjects: list[str], test_fraction: float
 
 
 @dataclass
-class Dataset:
-    """The network's arrays (``results/segments/dataset.npz``), one row per trial (N).
-
-    ``ankle_height_mm (N, ankle_length)``, ``pre_thigh_deg (N, pre_length)``, ``thigh_deg``/``knee_deg``
-    ``(N, out_length)``, and per trial ``trial_id``, ``subject``, ``split``, ``leg_length_mm``,
-    ``swing_duration_s``, ``onset_knee_deg`` (N,). ``split_seed`` is the seed the split was drawn with.
-    """
-
-    trial_id: np.ndarray
-    subject: np.ndarray
-    split: np.ndarray
-    ankle_height_mm: np.ndarray
-    pre_thigh_deg: np.ndarray
-    leg_length_mm: np.ndarray
-    thigh_deg: np.ndarray
-    knee_deg: np.ndarray
-    swing_duration_s: np.ndarray
-    onset_knee_deg: np.ndarray
-    split_seed: int = 0
-
-    def __len__(self) -> int:
-        return len(self.trial_id)
-
-    def subset(self, split: str) -> Dataset:
-        """The rows of one split (``"train"`` or ``"test"``)."""
-        if split not in ("train", "test"):
-            raise ValueError(f"split: expected 'train' or 'test', got {split!r}")
-        m = self.split == split
-        kw = {f.name: getattr(self, f.name)[m] for f in fields(self) if f.name != "split_seed"}
-        return Dataset(**kw, split_seed=self.split_seed)
-
-    def to_npz(self, path: Path) -> None:
-        arrays = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "split_seed"}
-        arrays["split_seed"] = np.asarray(self.split_seed, dtype=np.int64)
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with open(path, "wb") as fh:  # np.savez on a path would append ".npz" to a name without it
-            np.savez(fh, **arrays)
-
-
-_PER_TRIAL = ("trial_id", "subject", "split", "leg_length_mm", "swing_duration_s", "onset_knee_deg")
-_MATRICES = ("ankle_height_mm", "pre_thigh_deg", "thigh_deg", "knee_deg")
-
-
-def load_dataset(path: Path | str) -> Dataset:
-    """Read ``dataset.npz`` and validate its keys and shapes (docs/ARCHITECTURE.md).
-
-    Raises
-    ------
-    DataError
-        A key missing, a shape that disagrees, a split label other than train/test, or NaN in an array.
-    """
-    path = Path(path)
-    if not path.exists():
-        raise FileNotFoundError(f"{path}: dataset not found")
-    try:
-        z = np.load(path, allow_pickle=False)
-    except (OSError, ValueError, zipfile.BadZipFile) as exc:
-        raise DataError(f"{path}: not a readable .npz file ({exc})") from None
-    with z:
-        missing = [k for k in (*_PER_TRIAL, *_MATRICES) if k not in z.files]
-        if missing:
-            raise DataError(f"{path}: keys {missing} missing; expected {[*_PER_TRIAL, *_MATRICES]}")
-        d = {k: z[k] for k in (*_PER_TRIAL, *_MATRICES)}
-        seed = int(z["split_seed"]) if "split_seed" in z.files else 0
-    n = len(d["trial_id"])
-    for k in _PER_TRIAL:
-        if d[k].shape != (n,):
-            raise DataError(f"{path}: {k} has shape {d[k].shape}; expected ({n},)")
-    for k in _MATRICES:
-        if d[k].ndim != 2 or d[k].shape[0] != n:
-            raise DataError(f"{path}: {k} has shape {d[k].shape}; expected ({n}, length)")
-        if not np.isfinite(d[k]).all():
-            raise DataError(f"{path}: {k} contains NaN/inf; expected finite values")
-    if d["thigh_deg"].shape != d["knee_deg"].shape:
-        raise DataError(f"{path}: knee_deg shape {d['knee_deg'].shape}; expected that of thigh_deg "
-                        f"{d['thigh_deg'].shape}")
-    bad = sorted(set(d["split"].tolist()) - {"train", "test"})
-    if bad:
-        raise DataError(f"{path}: split has labels {bad}; expected only 'train'/'test'")
-    return Dataset(**d, split_seed=seed)
-
-
-@dataclass
 class Swing:
     """One trial's native-rate samples from ``pre_start_t_s`` to ``end_t_s`` for streaming simulations.
 
@@ -335,7 +252,7 @@ def segment_dataset(angles_path: Path, trials_path: Path, cfg, seed: int, segmen
         raise DataError(f"{angles_path}: columns {sorted(need - set(angles.columns))} missing")
     usable = trials[trials["status"] == "ok"]
     groups = dict(tuple(angles.groupby("trial_id", sort=False)))
-    rows, arrays = [], {k: [] for k in _MATRICES}
+    rows, arrays = [], {k: [] for k in MATRICES}
     for tr in usable.itertuples(index=False):
         g = groups.get(tr.trial_id)
         if g is None:

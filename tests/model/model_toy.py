@@ -1,14 +1,14 @@
 """Small random-but-structured crossing datasets for the model and search tests (no segmentation needed).
 
 The trajectories depend smoothly on the obstacle height that the ankle window shows, so a network can learn
-them, and the arrays have the shapes and units of ``segmentation.Dataset`` (docs/ARCHITECTURE.md).
+them, and it is a :class:`obstacle_phase.model.data.Dataset` (docs/ARCHITECTURE.md).
 """
 
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 import numpy as np
+
+from obstacle_phase.model.data import Dataset
 
 
 def toy_dataset(n: int = 24, seed: int = 0, ankle_length: int = 100, pre_length: int = 20, out_length: int = 100,
@@ -31,7 +31,7 @@ def toy_dataset(n: int = 24, seed: int = 0, ankle_length: int = 100, pre_length:
     pre = thigh_min[:, None] + 8.0 * v[None, :] ** 2
     n_test = max(1, round(test_fraction * n))
     split = np.array(["train"] * (n - n_test) + ["test"] * n_test)
-    return SimpleNamespace(
+    return Dataset(
         trial_id=np.array([f"S/{i:02d}" for i in range(n)]), subject=np.array(["S"] * n), split=split,
         ankle_height_mm=ankle, pre_thigh_deg=pre, leg_length_mm=leg, thigh_deg=thigh, knee_deg=knee,
         swing_duration_s=rng.uniform(0.8, 1.1, n), onset_knee_deg=knee[:, 0].copy(),

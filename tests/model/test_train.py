@@ -57,19 +57,19 @@ def test_early_stopping_returns_the_lowest_validation_loss_weights_not_the_last(
     assert res.epochs_run == len(hist) < tc.max_epochs  # stopped early
     assert res.best_epoch == int(np.argmin(hist)) == res.epochs_run - 1 - tc.patience_epochs
     assert hist[-1] > hist.min() * 1.001  # the last weights are measurably worse
-    va = trials.subset(res.val_idx)
+    va = trials.take(res.val_idx)
     assert _val_loss(res.net, va) == pytest.approx(hist.min(), rel=1e-6)
 
 
 def test_normalisation_uses_the_trials_trained_on_only(trials):
     tc = TrainConfig(max_epochs=2, patience_epochs=1)
     res = train_network(DENSE, trials, MC, tc, torch_seed=0, split_seed=0)
-    tr = trials.subset(res.train_idx)
+    tr = trials.take(res.train_idx)
     st = res.net.in_stats.numpy()
     assert st[0] == pytest.approx(tr.ankle_height_mm.mean(), rel=1e-5)
     assert np.allclose(res.net.out_mean.numpy()[0], tr.thigh_deg.mean(axis=0), atol=1e-4)
     # corrupting the validation trials' values must not move the statistics
-    bad = trials.subset(np.arange(len(trials)))
+    bad = trials.take(np.arange(len(trials)))
     bad.ankle_height_mm[res.val_idx] += 1000.0
     res2 = train_network(DENSE, bad, MC, tc, torch_seed=0, split_seed=0)
     assert np.array_equal(res2.net.in_stats.numpy(), st)

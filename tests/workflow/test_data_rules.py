@@ -42,7 +42,7 @@ def built(tmp_path_factory):
 def test_fig3_and_table1_built_from_nothing(built):
     root, _ = built
     from obstacle_phase import paths as P
-    from obstacle_phase.segmentation import load_dataset
+    from obstacle_phase.model.data import load_dataset
 
     t1 = pd.read_csv(root / P.TABLE1_CSV)
     assert list(t1["id"]) == ["A", "B"]

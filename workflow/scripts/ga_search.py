@@ -15,7 +15,7 @@ def main(run):
     from obstacle_phase.phase.config import PhaseConfig
     from obstacle_phase.search.config import GAConfig
     from obstacle_phase.search.stage import search_dataset, write_search_outputs
-    from obstacle_phase.segmentation import load_dataset
+    from obstacle_phase.model.data import load_dataset
 
     result = search_dataset(load_dataset(Path(run.input.dataset)), run.cfg("ga", GAConfig),
                             run.cfg("model", ModelConfig), run.cfg("train", TrainConfig),

@@ -8,7 +8,7 @@ from obstacle_phase.workflow_io import stage_main
 def main(run):
     from obstacle_phase.model.predictor import Predictor
     from obstacle_phase.model.stages import predict_test, trials_of, write_predictions
-    from obstacle_phase.segmentation import load_dataset
+    from obstacle_phase.model.data import load_dataset
 
     test = trials_of(load_dataset(Path(run.input.dataset)), "test", run.input.dataset)
     models = list(run.input.models) if isinstance(run.input.models, (list, tuple)) else [run.input.models]

@@ -9,7 +9,7 @@ def main(run):
     from obstacle_phase.model.config import ModelConfig, TrainConfig
     from obstacle_phase.model.genome import read_yaml
     from obstacle_phase.model.stages import train_final, trials_of
-    from obstacle_phase.segmentation import load_dataset
+    from obstacle_phase.model.data import load_dataset
 
     model_cfg = run.cfg("model", ModelConfig)
     trials = trials_of(load_dataset(Path(run.input.dataset)), "train", run.input.dataset)

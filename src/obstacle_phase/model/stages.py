@@ -19,13 +19,13 @@ from obstacle_phase.errors import DataError
 from obstacle_phase.model.adjust import adjust_knee
 from obstacle_phase.model.checks import input_ranges_of
 from obstacle_phase.model.config import ModelConfig, TrainConfig
-from obstacle_phase.model.data import TrialArrays, from_dataset
+from obstacle_phase.model.data import Dataset, from_dataset
 from obstacle_phase.model.genome import Genome
 from obstacle_phase.model.predictor import Predictor
 from obstacle_phase.rng import stage_int_seed
 
 
-def train_final(trials: TrialArrays, genome: Genome, model_cfg: ModelConfig, train_cfg: TrainConfig, seed: int,
+def train_final(trials: Dataset, genome: Genome, model_cfg: ModelConfig, train_cfg: TrainConfig, seed: int,
                 model_seed: int) -> Predictor:
     """The model of seed ``model_seed`` trained on ``trials`` (the training split)."""
     import torch
@@ -49,7 +49,7 @@ def train_final(trials: TrialArrays, genome: Genome, model_cfg: ModelConfig, tra
     return Predictor(res.net, model_cfg, meta, input_ranges=ranges)
 
 
-def predict_test(test: TrialArrays, predictors: list[Predictor], model_seeds: list[int]) -> dict[str, np.ndarray]:
+def predict_test(test: Dataset, predictors: list[Predictor], model_seeds: list[int]) -> dict[str, np.ndarray]:
     """The arrays of ``predictions.npz`` (docs/ARCHITECTURE.md) for the test trials, one slice per seed.
 
     ``knee_pred_deg`` is locally adjusted onto each trial's measured onset knee (when ``model.knee_adjust``);
@@ -133,7 +133,7 @@ def angle_accuracy(pred: dict[str, np.ndarray], paper_cfg) -> tuple[pd.DataFrame
     return pd.DataFrame(rows), per
 
 
-def trials_of(ds, split: str, where: str) -> TrialArrays:
+def trials_of(ds, split: str, where: str) -> Dataset:
     arr = from_dataset(ds, split, where=where)
     if len(arr) == 0:
         raise DataError(f"{where}: no trials with split == {split!r}")

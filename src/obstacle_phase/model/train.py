@@ -16,7 +16,7 @@ import numpy as np
 import torch
 
 from obstacle_phase.model.config import ModelConfig, TrainConfig
-from obstacle_phase.model.data import TrialArrays, validation_split
+from obstacle_phase.model.data import Dataset, validation_split
 from obstacle_phase.model.genome import Genome
 from obstacle_phase.model.network import Normalisation, PredictionNet, Shapes, build_network
 
@@ -32,18 +32,18 @@ class TrainResult:
     val_loss_history: list[float] = field(default_factory=list)
 
 
-def _tensors(a: TrialArrays) -> tuple[torch.Tensor, ...]:
+def _tensors(a: Dataset) -> tuple[torch.Tensor, ...]:
     f = torch.float32
     return (torch.as_tensor(a.ankle_height_mm, dtype=f), torch.as_tensor(a.pre_thigh_deg, dtype=f),
             torch.as_tensor(a.leg_length_mm, dtype=f), torch.as_tensor(a.thigh_deg, dtype=f),
             torch.as_tensor(a.knee_deg, dtype=f))
 
 
-def shapes_of(a: TrialArrays) -> Shapes:
+def shapes_of(a: Dataset) -> Shapes:
     return Shapes(int(a.ankle_height_mm.shape[1]), int(a.pre_thigh_deg.shape[1]), int(a.thigh_deg.shape[1]))
 
 
-def train_network(genome: Genome, trials: TrialArrays, model_cfg: ModelConfig, train_cfg: TrainConfig,
+def train_network(genome: Genome, trials: Dataset, model_cfg: ModelConfig, train_cfg: TrainConfig,
                   torch_seed: int, split_seed: int, split_keys: tuple = ()) -> TrainResult:
     """Train ``genome`` on ``trials`` (the training split); validation drawn with ``(split_seed, *split_keys)``.
 
@@ -51,7 +51,7 @@ def train_network(genome: Genome, trials: TrialArrays, model_cfg: ModelConfig, t
     weights (in eval mode).
     """
     tr_idx, va_idx = validation_split(len(trials), train_cfg.val_fraction, split_seed, *split_keys)
-    tr, va = trials.subset(tr_idx), trials.subset(va_idx)
+    tr, va = trials.take(tr_idx), trials.take(va_idx)
     norm = Normalisation.from_training(tr.ankle_height_mm, tr.pre_thigh_deg, tr.leg_length_mm, tr.thigh_deg,
                                        tr.knee_deg)
     torch.manual_seed(torch_seed)
@@ -94,7 +94,7 @@ def train_network(genome: Genome, trials: TrialArrays, model_cfg: ModelConfig, t
     return TrainResult(net, best_epoch, best_loss, epoch + 1, tr_idx, va_idx, history)
 
 
-def predict_arrays(net: PredictionNet, trials: TrialArrays) -> tuple[np.ndarray, np.ndarray]:
+def predict_arrays(net: PredictionNet, trials: Dataset) -> tuple[np.ndarray, np.ndarray]:
     """(thigh_deg (N, L), knee_deg (N, L)) raw network predictions for ``trials`` (no knee adjustment)."""
     a, p, l, _, _ = _tensors(trials)
     net.eval()

@@ -31,7 +31,7 @@ import numpy as np
 
 from obstacle_phase.model.adjust import adjust_knee
 from obstacle_phase.model.config import ModelConfig, TrainConfig
-from obstacle_phase.model.data import TrialArrays
+from obstacle_phase.model.data import Dataset
 from obstacle_phase.model.genome import decode
 from obstacle_phase.phase.config import PhaseConfig
 from obstacle_phase.rng import stage_int_seed
@@ -45,7 +45,7 @@ TERMS = ("progress_rmse_pct", "angle_rmse_deg", "inference_cost_ms")
 class SearchContext:
     """Everything a worker needs to evaluate candidates (sent once per worker)."""
 
-    trials: TrialArrays
+    trials: Dataset
     ga: GAConfig
     model: ModelConfig
     train: TrainConfig
@@ -83,7 +83,7 @@ def _progress_array(result, n: int) -> np.ndarray:
     return out
 
 
-def progress_errors(trials: TrialArrays, thigh_ref_deg: np.ndarray, knee_ref_deg: np.ndarray, phase_cfg,
+def progress_errors(trials: Dataset, thigh_ref_deg: np.ndarray, knee_ref_deg: np.ndarray, phase_cfg,
                     pre_fraction: float, rate_hz: float, estimator_cls=None, run_stream=None) -> np.ndarray:
     """Progress error (estimate - truth, fraction of the cycle) of every in-swing update of every trial."""
     if estimator_cls is None or run_stream is None:
@@ -127,7 +127,7 @@ def evaluate_candidate(vec, generation: int, index: int, ctx: SearchContext, est
         seed = stage_int_seed(ctx.seed, "ga", int(generation), int(index))
         res = train_network(genome, ctx.trials, ctx.model, ctx.train, torch_seed=seed, split_seed=ctx.seed,
                             split_keys=("ga",))
-        val = ctx.trials.subset(res.val_idx)
+        val = ctx.trials.take(res.val_idx)
         t0 = time.perf_counter()
         thigh, knee = predict_arrays(res.net, val)
         measured_ms = (time.perf_counter() - t0) * 1000.0 / max(1, len(val))
