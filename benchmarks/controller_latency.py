@@ -92,7 +92,7 @@ def main(argv=None) -> int:
         t_all, v_all = walk["t_s"], walk["thigh_deg"]
         for k, tr in enumerate(truths):
             th_ref, kn_ref = pred.outputs[k]
-            est = PhaseEstimator(th_ref, kn_ref)
+            est = PhaseEstimator(reference_thigh_deg=th_ref, reference_knee_deg=kn_ref)
             m = (t_all >= tr["onset_t_s"] - 0.15) & (t_all <= tr["end_t_s"])
             for t, v in zip(t_all[m].tolist(), v_all[m].tolist(), strict=True):
                 c0 = time.thread_time_ns()

@@ -71,7 +71,7 @@ def main(argv=None) -> int:
             rng = np.random.default_rng(20261216)
             for tid, rt, rk, t, y in trials[:n_trials]:
                 yy = y + rng.normal(0.0, sigma, y.size) if sigma > 0 else y
-                est = PhaseEstimator(rt, rk, cfg)
+                est = PhaseEstimator(reference_thigh_deg=rt, reference_knee_deg=rk, config=cfg)
                 for a, b in zip(t, yy):
                     e = est.update(float(a), float(b))
                     line = f"{name} {tid} {float(a).hex()} " + " ".join(

@@ -93,7 +93,8 @@ def estimator_factories():
     from obstacle_phase import phase
     from obstacle_phase.phase import PhaseConfig, PhaseEstimator
 
-    out = {"paper": lambda rt, rk, **kw: PhaseEstimator(rt, rk, PhaseConfig(**kw))}
+    out = {"paper": lambda rt, rk, **kw: PhaseEstimator(reference_thigh_deg=rt, reference_knee_deg=rk,
+                                                        config=PhaseConfig(**kw))}
     make = getattr(phase, "make_estimator", None)
     if make is not None and "method" in PhaseConfig.__dataclass_fields__:
         for name in ("tracker",):
@@ -431,10 +432,12 @@ def compare_twin(label, trials, one_pass, cfg_kw, repeats):
     one_pass(x, np.linspace(0.0, 60.0, c.l1 + 100), c.l1, 1.0, 0.0, 30.0, band, c.l1, c.l1 + 99)
     tw, co, diff = [], [], 0.0
     for tr in trials:
-        twin = PhaseEstimator(tr[1], tr[2], PhaseConfig(**cfg_kw))
+        twin = PhaseEstimator(reference_thigh_deg=tr[1], reference_knee_deg=tr[2],
+                              config=PhaseConfig(**cfg_kw))
         twin._heuristic_search, twin._grid_search = heur, grid
         wall_t, _c, sw_t, _p, err_t = stream(twin, [tr])
-        comp = PhaseEstimator(tr[1], tr[2], PhaseConfig(**cfg_kw))
+        comp = PhaseEstimator(reference_thigh_deg=tr[1], reference_knee_deg=tr[2],
+                              config=PhaseConfig(**cfg_kw))
         wall_c, _c, sw_c, _p, err_c = stream(comp, [tr], repeats=repeats)
         n = err_t.size
         diff = max(diff, float(np.max(np.abs(err_t - err_c[:n]))))
@@ -517,7 +520,8 @@ def main(argv=None) -> int:
           f"search={cfg.search}; cores {sorted(os.sched_getaffinity(0)) if hasattr(os, 'sched_getaffinity') else '?'}, "
           f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs", flush=True)
     t1 = time.perf_counter()
-    PhaseEstimator(trials[0][1], trials[0][2], cfg)  # the first construction compiles or loads the cache
+    PhaseEstimator(reference_thigh_deg=trials[0][1], reference_knee_deg=trials[0][2],
+                   config=cfg)  # the first construction compiles or loads the cache
     print(f"construction (compile or cache load + warm-up): {time.perf_counter() - t1:.1f} s")
 
     print("\n1. estimators, default configuration")
@@ -532,7 +536,8 @@ def main(argv=None) -> int:
         return 0
 
     print("\n2. accuracy")
-    g = [stream(PhaseEstimator(rt, rk, PhaseConfig(search="grid")), [(tid, rt, rk, t, y, p)])[4]
+    g = [stream(PhaseEstimator(reference_thigh_deg=rt, reference_knee_deg=rk,
+                               config=PhaseConfig(search="grid")), [(tid, rt, rk, t, y, p)])[4]
          for tid, rt, rk, t, y, p in trials]
     print(f"progress RMSE, reference = true trajectory: heuristic {100 * np.sqrt(np.mean(est['paper'][2] ** 2)):.2f} "
           f"% grid {100 * np.sqrt(np.mean(np.concatenate(g) ** 2)):.2f} % of the cycle")

@@ -42,7 +42,7 @@ sys.meta_path.insert(0, Block())
 import numpy as np
 from obstacle_phase.phase import PhaseConfig, PhaseEstimator
 ref = 40 * np.sin(np.linspace(0, np.pi, 100))
-est = PhaseEstimator(ref, ref, PhaseConfig())
+est = PhaseEstimator(reference_thigh_deg=ref, reference_knee_deg=ref, config=PhaseConfig())
 print(type(est.update(0.0, 1.0)).__name__)
 """
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False,

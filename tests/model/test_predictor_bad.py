@@ -199,13 +199,18 @@ def test_case5_references_outside_physical_ranges_are_refused_at_construction(pr
     th, kn = predictor.predict(trials.ankle_height_mm[0], trials.pre_thigh_deg[0], trials.leg_length_mm[0])
     huge = th * 1e29  # what 1e30 inputs used to give
     cfg = PhaseConfig()
-    for make in (lambda t, k: PhaseEstimator(t, k, cfg), lambda t, k: PiecewiseLinearEstimator(t, k, cfg),
-                 lambda t, k: PhasePortraitEstimator(t, k, 0.9, cfg), lambda t, k: ProgressTracker(t, k, cfg)):
+    for make in (lambda t, k: PhaseEstimator(reference_thigh_deg=t, reference_knee_deg=k, config=cfg),
+                 lambda t, k: PiecewiseLinearEstimator(reference_thigh_deg=t, reference_knee_deg=k,
+                                                       config=cfg),
+                 lambda t, k: PhasePortraitEstimator(reference_thigh_deg=t, reference_knee_deg=k,
+                                                     mean_swing_duration_s=0.9, config=cfg),
+                 lambda t, k: ProgressTracker(reference_thigh_deg=t, reference_knee_deg=k, config=cfg)):
         with pytest.raises(DataError, match=r"^reference_thigh_deg: expected degrees in \[-90, 150\] \(phase\."
                                             r"reference_thigh_min_deg/max_deg\), got values from "):
             make(huge, kn)
         make(th, kn)  # the predictor's own trajectories are accepted
-    for make in (lambda t, k: PhaseEstimator(t, k, cfg), lambda t, k: TimeBasedEstimator(0.9, k, cfg),
-                 lambda t, k: ProgressTracker(t, k, cfg)):
+    for make in (lambda t, k: PhaseEstimator(reference_thigh_deg=t, reference_knee_deg=k, config=cfg),
+                 lambda t, k: TimeBasedEstimator(reference_knee_deg=k, mean_swing_duration_s=0.9, config=cfg),
+                 lambda t, k: ProgressTracker(reference_thigh_deg=t, reference_knee_deg=k, config=cfg)):
         with pytest.raises(DataError, match=r"^reference_knee_deg: expected degrees in \[-20, 160\]"):
             make(th, kn + 400.0)

@@ -28,7 +28,8 @@ def _errors(cfg, case, sigma_deg=0.0, trials=None):
         elif case == "pred":
             ref = P.perturb_reference(ref, *P.random_perturbation(rng))
         y = tr.thigh_deg + (rng.normal(0.0, sigma_deg, tr.t_s.size) if sigma_deg else 0.0)
-        r = run_stream(PhaseEstimator(ref, tr.ref_knee_deg, cfg), tr.t_s, y)
+        r = run_stream(PhaseEstimator(reference_thigh_deg=ref, reference_knee_deg=tr.ref_knee_deg,
+                                      config=cfg), tr.t_s, y)
         errs.append(r["progress"] - tr.progress)
     return np.concatenate(errs)
 
@@ -59,7 +60,8 @@ def test_every_update_is_within_5_percent_on_swings_with_a_well_defined_minimum(
     for prof in P.profiles(12, "accuracy"):
         t, y, tp = P.stream(prof)
         th, kn = P.reference(prof)
-        e = run_stream(PhaseEstimator(th, kn, cfg), t, y)["progress"] - tp
+        e = run_stream(PhaseEstimator(reference_thigh_deg=th, reference_knee_deg=kn, config=cfg), t,
+                       y)["progress"] - tp
         worst = max(worst, float(np.max(np.abs(e))))
     assert worst < 0.05
 
@@ -103,8 +105,10 @@ def test_physiological_profiles_give_the_same_picture():
     for prof in profs:
         t, y, tp = P.stream(prof)
         th, kn = P.reference(prof)
-        exact.append(run_stream(PhaseEstimator(th, kn, cfg), t, y)["progress"] - tp)
+        exact.append(run_stream(PhaseEstimator(reference_thigh_deg=th, reference_knee_deg=kn, config=cfg), t,
+                                y)["progress"] - tp)
         th2, _ = P.reference(P.random_prediction(prof, rng))
-        pred.append(run_stream(PhaseEstimator(th2, kn, cfg), t, y)["progress"] - tp)
+        pred.append(run_stream(PhaseEstimator(reference_thigh_deg=th2, reference_knee_deg=kn, config=cfg), t,
+                               y)["progress"] - tp)
     assert _rmse(np.concatenate(exact)) < 0.01
     assert _rmse(np.concatenate(pred)) < 0.04

@@ -25,12 +25,12 @@ def _rmse(e):
 def test_time_based_is_exact_at_the_mean_duration_and_drifts_linearly_when_the_swing_is_faster():
     # Kang et al. 2021 via the paper II-C: TBE "struggles with dynamic changes in walking speed"
     t, y, tp = P.stream(PROF)
-    r = run_stream(TimeBasedEstimator(PROF.duration_s, KN), t, y)
+    r = run_stream(TimeBasedEstimator(reference_knee_deg=KN, mean_swing_duration_s=PROF.duration_s), t, y)
     on = r["onset"]
     assert np.max(np.abs(r["progress"][on] - tp[on])) < 0.005
     fast = P.SwingProfile(duration_s=0.64, min_deg=-12.0, peak_deg=60.0, peak_at=0.7, end_deg=40.0)
     t, y, tp = P.stream(fast)
-    r = run_stream(TimeBasedEstimator(PROF.duration_s, KN), t, y)
+    r = run_stream(TimeBasedEstimator(reference_knee_deg=KN, mean_swing_duration_s=PROF.duration_s), t, y)
     mid = (tp > 0.2) & (tp < 0.95)
     # a 20 % shorter swing: estimate = 0.8 x true progress, the error growing linearly with progress
     np.testing.assert_allclose(r["progress"][mid], 0.8 * tp[mid], atol=0.01)
@@ -40,7 +40,7 @@ def test_piecewise_linear_is_exact_at_the_extrema_and_wrong_in_between():
     # Cheng et al. 2024 (paper's introduction): linear interpolation between extrema "introduces a certain
     # degree of error in the predicted progression"
     t, y, tp = P.stream(PROF)
-    r = run_stream(PiecewiseLinearEstimator(TH, KN), t, y)
+    r = run_stream(PiecewiseLinearEstimator(reference_thigh_deg=TH, reference_knee_deg=KN), t, y)
     i_peak = int(np.argmax(y))
     assert abs(r["progress"][i_peak] - tp[i_peak]) < 0.02
     assert abs(r["progress"][-1] - 1.0) < 0.01
@@ -55,7 +55,8 @@ def test_phase_portrait_phase_rises_monotonically_and_nearly_linearly_across_spe
     for dur in (0.7, 0.8, 0.9):
         prof = P.SwingProfile(duration_s=dur, min_deg=-12.0, peak_deg=60.0, peak_at=0.7, end_deg=40.0)
         t, y, tp = P.stream(prof)
-        est = PhasePortraitEstimator(TH, KN, mean_swing_duration_s=0.8, config=None)
+        est = PhasePortraitEstimator(reference_thigh_deg=TH, reference_knee_deg=KN, mean_swing_duration_s=0.8,
+                                     config=None)
         est.config.monotone = False  # look at the raw phase variable
         r = run_stream(est, t, y)
         on = r["onset"]
@@ -66,8 +67,10 @@ def test_phase_portrait_phase_rises_monotonically_and_nearly_linearly_across_spe
 
 @pytest.mark.parametrize("cls", ["time", "pwl", "portrait"])
 def test_baselines_reject_bad_samples_like_the_estimator(cls):
-    est = {"time": lambda: TimeBasedEstimator(0.8, KN), "pwl": lambda: PiecewiseLinearEstimator(TH, KN),
-           "portrait": lambda: PhasePortraitEstimator(TH, KN, 0.8)}[cls]()
+    est = {"time": lambda: TimeBasedEstimator(reference_knee_deg=KN, mean_swing_duration_s=0.8),
+           "pwl": lambda: PiecewiseLinearEstimator(reference_thigh_deg=TH, reference_knee_deg=KN),
+           "portrait": lambda: PhasePortraitEstimator(reference_thigh_deg=TH, reference_knee_deg=KN,
+                                                      mean_swing_duration_s=0.8)}[cls]()
     t, y, _ = P.stream(PROF)
     for a, b in zip(t[:70], y[:70]):
         good = est.update(a, b)
@@ -83,10 +86,15 @@ def test_baselines_on_the_default_trials_are_worse_than_the_estimator_but_sane()
     mean_d = D.mean_train_duration_s()
     errs = {}
     for tr in D.test_trials():
-        for name, est in (("dtw", PhaseEstimator(tr.ref_thigh_deg, tr.ref_knee_deg)),
-                          ("time", TimeBasedEstimator(mean_d, tr.ref_knee_deg)),
-                          ("pwl", PiecewiseLinearEstimator(tr.ref_thigh_deg, tr.ref_knee_deg)),
-                          ("portrait", PhasePortraitEstimator(tr.ref_thigh_deg, tr.ref_knee_deg, mean_d))):
+        for name, est in (("dtw", PhaseEstimator(reference_thigh_deg=tr.ref_thigh_deg,
+                                                 reference_knee_deg=tr.ref_knee_deg)),
+                          ("time", TimeBasedEstimator(reference_knee_deg=tr.ref_knee_deg,
+                                                      mean_swing_duration_s=mean_d)),
+                          ("pwl", PiecewiseLinearEstimator(reference_thigh_deg=tr.ref_thigh_deg,
+                                                           reference_knee_deg=tr.ref_knee_deg)),
+                          ("portrait", PhasePortraitEstimator(reference_thigh_deg=tr.ref_thigh_deg,
+                                                              reference_knee_deg=tr.ref_knee_deg,
+                                                              mean_swing_duration_s=mean_d))):
             r = run_stream(est, tr.t_s, tr.thigh_deg)
             errs.setdefault(name, []).append(r["progress"] - tr.progress)
     rmse = {k: _rmse(np.concatenate(v)) for k, v in errs.items()}

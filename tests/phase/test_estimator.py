@@ -19,7 +19,7 @@ REF_THIGH, REF_KNEE = P.reference(PROF)
 
 @pytest.fixture(scope="module")
 def est():
-    return PhaseEstimator(REF_THIGH, REF_KNEE)
+    return PhaseEstimator(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE)
 
 
 def test_importing_the_estimator_pulls_in_neither_torch_nor_snakemake_nor_hydra():
@@ -101,7 +101,7 @@ def test_a_constant_stream_never_starts_a_swing(est):
 @pytest.mark.parametrize("bad_ref", [[1.0] * 7, [[1.0] * 10] * 2, [1.0] * 9 + [float("nan")], "abc", None])
 def test_a_bad_reference_raises_one_line_naming_the_argument(bad_ref):
     with pytest.raises(ValueError, match="reference_thigh_deg") as err:
-        PhaseEstimator(bad_ref, REF_KNEE)
+        PhaseEstimator(reference_thigh_deg=bad_ref, reference_knee_deg=REF_KNEE)
     assert "\n" not in str(err.value)
 
 
@@ -116,7 +116,7 @@ def test_buffers_are_allocated_once_not_per_update(est):
 
 def test_a_long_swing_keeps_working_when_the_sample_buffer_fills():
     cfg = PhaseConfig(max_swing_samples=64)
-    e = PhaseEstimator(REF_THIGH, REF_KNEE, cfg)
+    e = PhaseEstimator(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE, config=cfg)
     t, y, tp = P.stream(PROF, rate_hz=400.0)  # 390 samples into a 64-sample buffer
     r = run_stream(e, t, y)
     assert r["valid"].all()
@@ -125,7 +125,8 @@ def test_a_long_swing_keeps_working_when_the_sample_buffer_fills():
 
 
 def test_grid_search_config_runs_the_exhaustive_search():
-    e = PhaseEstimator(REF_THIGH, REF_KNEE, PhaseConfig(search="grid"))
+    e = PhaseEstimator(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE,
+                       config=PhaseConfig(search="grid"))
     t, y, tp = P.stream(PROF)
     r = run_stream(e, t[::3], y[::3])
     evals = [e.update(t[-1] + 1.0, y[-1]).evaluations]
@@ -134,7 +135,7 @@ def test_grid_search_config_runs_the_exhaustive_search():
 
 
 def test_run_stream_returns_one_value_per_sample_and_latencies():
-    e = PhaseEstimator(REF_THIGH, REF_KNEE)
+    e = PhaseEstimator(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE)
     t, y, _ = P.stream(PROF)
     r = run_stream(e, t, y)
     for key in ("progress", "knee_command_deg", "valid", "latency_s", "onset", "match_end"):
@@ -191,7 +192,8 @@ _SHARED = {}
 
 def _shared(monotone):
     if monotone not in _SHARED:
-        _SHARED[monotone] = PhaseEstimator(REF_THIGH, REF_KNEE, PhaseConfig(monotone=monotone))
+        _SHARED[monotone] = PhaseEstimator(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE,
+                                           config=PhaseConfig(monotone=monotone))
     return _SHARED[monotone]
 
 
@@ -206,4 +208,5 @@ def test_update_never_raises_never_returns_nan_and_rejects_exactly_the_bad_sampl
 @settings(max_examples=500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(ref=_references(), stream=thigh_streams(), monotone=st.booleans())
 def test_any_reference_of_length_8_or_more_gives_finite_progress_in_range(ref, stream, monotone):
-    _check_stream(PhaseEstimator(ref[0], ref[1], PhaseConfig(monotone=monotone)), stream, monotone)
+    _check_stream(PhaseEstimator(reference_thigh_deg=ref[0], reference_knee_deg=ref[1],
+                                 config=PhaseConfig(monotone=monotone)), stream, monotone)

@@ -15,7 +15,8 @@ def costs():
     c = PhaseConfig()
     pairs = []
     for tr in D.test_trials():
-        est = PhaseEstimator(tr.ref_thigh_deg, tr.ref_knee_deg, c)
+        est = PhaseEstimator(reference_thigh_deg=tr.ref_thigh_deg, reference_knee_deg=tr.ref_knee_deg,
+                             config=c)
         seen = {}
         orig = est._heuristic_search
 
@@ -57,8 +58,9 @@ def test_heuristic_progress_is_as_accurate_as_the_grid():
     err = {}
     for search in ("heuristic", "grid"):
         cfg = PhaseConfig(search=search)
-        e = [run_stream(PhaseEstimator(tr.ref_thigh_deg, tr.ref_knee_deg, cfg), tr.t_s, tr.thigh_deg)["progress"]
-             - tr.progress for tr in trials]
+        e = [run_stream(PhaseEstimator(reference_thigh_deg=tr.ref_thigh_deg, reference_knee_deg=tr.ref_knee_deg,
+                                       config=cfg), tr.t_s, tr.thigh_deg)["progress"] - tr.progress
+             for tr in trials]
         err[search] = float(np.sqrt(np.mean(np.concatenate(e) ** 2)))
     assert err["heuristic"] <= err["grid"] + 0.001
 

@@ -27,17 +27,21 @@ def _make(name, config=None):
     if key not in _CACHE:
         c = config or PhaseConfig()
         if name == "estimator":
-            e = PhaseEstimator(REF_THIGH, REF_KNEE, c)
+            e = PhaseEstimator(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE, config=c)
         elif name == "time_based":
-            e = B.TimeBasedEstimator(PROF.duration_s, REF_KNEE, c)
+            e = B.TimeBasedEstimator(reference_knee_deg=REF_KNEE, mean_swing_duration_s=PROF.duration_s,
+                                     config=c)
         elif name == "piecewise_linear":
-            e = B.PiecewiseLinearEstimator(REF_THIGH, REF_KNEE, c)
+            e = B.PiecewiseLinearEstimator(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE,
+                                           config=c)
         elif name == "phase_portrait":
-            e = B.PhasePortraitEstimator(REF_THIGH, REF_KNEE, PROF.duration_s, c)
+            e = B.PhasePortraitEstimator(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE,
+                                         mean_swing_duration_s=PROF.duration_s, config=c)
         else:
             from obstacle_phase.phase.tracker import ProgressTracker
 
-            e = ProgressTracker(REF_THIGH, REF_KNEE, c, expected_swing_s=PROF.duration_s)
+            e = ProgressTracker(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE,
+                                expected_swing_s=PROF.duration_s, config=c)
         _CACHE[key] = e
     e = _CACHE[key]
     e.reset()

@@ -17,7 +17,8 @@ REF_THIGH, REF_KNEE = P.reference(PROF)
 
 @pytest.fixture(scope="module")
 def trk():
-    return ProgressTracker(REF_THIGH, REF_KNEE, expected_swing_s=PROF.duration_s)
+    return ProgressTracker(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE,
+                           expected_swing_s=PROF.duration_s)
 
 
 def _rmse(x):
@@ -29,8 +30,10 @@ def test_importing_the_tracker_pulls_in_neither_torch_nor_snakemake_nor_hydra():
 
 
 def test_make_estimator_builds_the_method_the_config_names():
-    assert isinstance(make_estimator(REF_THIGH, REF_KNEE, PhaseConfig(method="tracker")), ProgressTracker)
-    assert isinstance(make_estimator(REF_THIGH, REF_KNEE, PhaseConfig()), PhaseEstimator)
+    assert isinstance(make_estimator(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE,
+                                     config=PhaseConfig(method="tracker")), ProgressTracker)
+    assert isinstance(make_estimator(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE,
+                                     config=PhaseConfig()), PhaseEstimator)
 
 
 def test_progress_is_zero_before_onset_then_follows_the_swing_within_5_percent(trk):
@@ -63,8 +66,9 @@ def test_noise_is_averaged_better_than_by_the_papers_estimator():
         prof = P.random_profile(np.random.default_rng(100 + k))
         rt, rk = P.reference(prof)
         t, y, p = P.stream(prof, sigma_deg=2.0, rng=rng)
-        for name, est in (("tracker", ProgressTracker(rt, rk, expected_swing_s=prof.duration_s)),
-                          ("paper", PhaseEstimator(rt, rk))):
+        for name, est in (("tracker", ProgressTracker(reference_thigh_deg=rt, reference_knee_deg=rk,
+                                                      expected_swing_s=prof.duration_s)),
+                          ("paper", PhaseEstimator(reference_thigh_deg=rt, reference_knee_deg=rk))):
             r = run_stream(est, t, y)
             m = (t >= 1.3) & (t <= 1.3 + prof.duration_s)
             errs[name].append(r["progress"][m] - p[m])
@@ -79,9 +83,9 @@ def test_a_bad_sample_is_reported_and_leaves_the_estimate_unchanged(trk, bad):
 
 def test_a_bad_reference_or_duration_raises_one_line_naming_it():
     with pytest.raises(ValueError, match="reference_thigh_deg"):
-        ProgressTracker([1.0, 2.0], REF_KNEE)
+        ProgressTracker(reference_thigh_deg=[1.0, 2.0], reference_knee_deg=REF_KNEE)
     with pytest.raises(ValueError, match="expected_swing_s"):
-        ProgressTracker(REF_THIGH, REF_KNEE, expected_swing_s=0.0)
+        ProgressTracker(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE, expected_swing_s=0.0)
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -128,10 +128,10 @@ def _make_crossing_estimator(thigh_ref, knee_ref, phase_cfg):
     except ImportError:
         make_estimator = None
     if make_estimator is not None:
-        return make_estimator(thigh_ref, knee_ref, phase_cfg)
+        return make_estimator(reference_thigh_deg=thigh_ref, reference_knee_deg=knee_ref, config=phase_cfg)
     from obstacle_phase.phase import PhaseEstimator
 
-    return PhaseEstimator(thigh_ref, knee_ref, phase_cfg)
+    return PhaseEstimator(reference_thigh_deg=thigh_ref, reference_knee_deg=knee_ref, config=phase_cfg)
 
 
 class CrossingController:
@@ -152,8 +152,9 @@ class CrossingController:
         self.ankle_length = int(predictor.shapes.ankle_length)
         self.pre_length = int(predictor.shapes.pre_length)
         self._level_knee = np.asarray(c.level_knee_deg, float)
-        self._level = PhasePortraitEstimator(np.asarray(c.level_thigh_deg, float), self._level_knee,
-                                             c.level_swing_s, c.phase)
+        self._level = PhasePortraitEstimator(reference_thigh_deg=np.asarray(c.level_thigh_deg, float),
+                                             reference_knee_deg=self._level_knee,
+                                             mean_swing_duration_s=c.level_swing_s, config=c.phase)
         # history long enough for a slow crossing's lead lift + the pre-angle window, at up to 1 kHz
         self._thigh = _Ring(4096)
         self._ankle = _Ring(4096)

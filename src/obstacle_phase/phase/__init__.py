@@ -3,7 +3,7 @@
 Imports NumPy and numba only (no torch, Snakemake or Hydra), so a control loop can take it alone::
 
     from obstacle_phase.phase import PhaseEstimator
-    est = PhaseEstimator(reference_thigh_deg, reference_knee_deg)
+    est = PhaseEstimator(reference_thigh_deg=reference_thigh_deg, reference_knee_deg=reference_knee_deg)
     e = est.update(t_s, thigh_deg)   # e.progress, e.knee_command_deg, e.valid, e.match_end, e.params, ...
 
 :func:`make_estimator` builds the method ``config.method`` names: ``"paper"`` (:class:`PhaseEstimator`, the
@@ -16,8 +16,8 @@ from obstacle_phase.phase.method import PhaseMethod
 from obstacle_phase.phase.stream import run_stream
 
 
-def make_estimator(reference_thigh_deg, reference_knee_deg, config: PhaseConfig | None = None,
-                   expected_swing_s: float | None = None):
+def make_estimator(*, reference_thigh_deg, reference_knee_deg, expected_swing_s: float | None = None,
+                   config: PhaseConfig | None = None):
     """The progress estimator ``config.method`` names (``"paper"`` or ``"tracker"``), on this reference.
 
     ``expected_swing_s`` (s) centres the tracker's rate prior (None: ``config.tracker_expected_swing_s``); the
@@ -27,8 +27,10 @@ def make_estimator(reference_thigh_deg, reference_knee_deg, config: PhaseConfig 
     if c.method == "tracker":
         from obstacle_phase.phase.tracker import ProgressTracker
 
-        return ProgressTracker(reference_thigh_deg, reference_knee_deg, c, expected_swing_s=expected_swing_s)
-    return PhaseEstimator(reference_thigh_deg, reference_knee_deg, c)
+        return ProgressTracker(reference_thigh_deg=reference_thigh_deg, reference_knee_deg=reference_knee_deg,
+                               expected_swing_s=expected_swing_s, config=c)
+    return PhaseEstimator(reference_thigh_deg=reference_thigh_deg, reference_knee_deg=reference_knee_deg,
+                          config=c)
 
 
 __all__ = ["Estimate", "PhaseConfig", "PhaseEstimator", "PhaseMethod", "make_estimator", "run_stream"]

@@ -122,13 +122,13 @@ class TimeBasedEstimator(_Baseline):
 
     Parameters
     ----------
-    mean_swing_duration_s : mean duration of the training swings, s (> 0).
     reference_knee_deg : (m_knee,) knee trajectory the command is read from, degrees.
+    mean_swing_duration_s : mean duration of the training swings, s (> 0).
     """
 
     name = "time_based"
 
-    def __init__(self, mean_swing_duration_s: float, reference_knee_deg, config: PhaseConfig | None = None):
+    def __init__(self, *, reference_knee_deg, mean_swing_duration_s: float, config: PhaseConfig | None = None):
         d = float(mean_swing_duration_s)
         if not (math.isfinite(d) and d > 0):
             raise ValueError(f"mean_swing_duration_s: expected a finite duration > 0 s, got {mean_swing_duration_s!r}")
@@ -152,7 +152,7 @@ class PiecewiseLinearEstimator(_Baseline):
 
     name = "piecewise_linear"
 
-    def __init__(self, reference_thigh_deg, reference_knee_deg, config: PhaseConfig | None = None,
+    def __init__(self, *, reference_thigh_deg, reference_knee_deg, config: PhaseConfig | None = None,
                  peak_drop_deg: float = 0.5):
         rs = check_reference_range(_as_reference(reference_thigh_deg, "reference_thigh_deg", 8),
                                    "reference_thigh_deg", config or PhaseConfig())
@@ -194,7 +194,7 @@ class PhasePortraitEstimator(_Baseline):
 
     name = "phase_portrait"
 
-    def __init__(self, reference_thigh_deg, reference_knee_deg, mean_swing_duration_s: float,
+    def __init__(self, *, reference_thigh_deg, reference_knee_deg, mean_swing_duration_s: float,
                  config: PhaseConfig | None = None):
         rs = check_reference_range(_as_reference(reference_thigh_deg, "reference_thigh_deg", 8),
                                    "reference_thigh_deg", config or PhaseConfig())

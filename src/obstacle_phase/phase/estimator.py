@@ -1,6 +1,6 @@
 """The streaming gait-progress estimator: feature matching by open-end DTW (paper II-C, METHOD section 6).
 
-``PhaseEstimator(reference_thigh_deg, reference_knee_deg, config)`` is a small object a 150 Hz control loop can
+``PhaseEstimator(*, reference_thigh_deg, reference_knee_deg, config)`` is a small object a 150 Hz control loop can
 own. Each :meth:`PhaseEstimator.update` takes one thigh sample and returns an :class:`Estimate`; it never
 raises on a sample and never returns NaN.
 
@@ -232,7 +232,7 @@ class PhaseEstimator:
     and allocates every buffer, so the first update of a swing costs what every other update costs.
     """
 
-    def __init__(self, reference_thigh_deg, reference_knee_deg, config: PhaseConfig | None = None):
+    def __init__(self, *, reference_thigh_deg, reference_knee_deg, config: PhaseConfig | None = None):
         self._init(reference_thigh_deg, reference_knee_deg, config or PhaseConfig())
         _warm_up()
 

@@ -4,6 +4,13 @@ A control loop or a simulation holds a :class:`PhaseMethod` and calls ``update``
 else of the object is needed. ``update`` never raises: a sample it cannot use is reported in the returned
 :class:`~obstacle_phase.phase.estimator.Estimate` (``valid=False`` with a ``reason``) and the last good
 estimate is held.
+
+Every method is built with keyword arguments only, in one order, each taking those it needs:
+``reference_thigh_deg`` (the predicted thigh over the swing, deg), ``reference_knee_deg`` (the knee the command
+is read from, deg), the swing duration (``mean_swing_duration_s`` of the training swings for the baselines,
+``expected_swing_s``, the rate prior's centre, for the tracker), ``config`` (:class:`PhaseConfig`, None:
+defaults), then the method's own tuning (``peak_drop_deg``). The paper's estimator:
+``PhaseEstimator(reference_thigh_deg=..., reference_knee_deg=..., config=...)``.
 """
 
 from __future__ import annotations

@@ -198,14 +198,14 @@ class ProgressTracker:
     ----------
     reference_thigh_deg : (m,) predicted thigh over the swing (thigh minimum to knee minimum), degrees, m >= 8.
     reference_knee_deg : (m_knee,) predicted knee over the same segment, degrees, m_knee >= 2.
-    config : :class:`PhaseConfig` (None: defaults); the ``tracker_*`` fields, the onset and sample fields.
     expected_swing_s : expected swing duration, s (the rate prior's centre); None: ``tracker_expected_swing_s``.
+    config : :class:`PhaseConfig` (None: defaults); the ``tracker_*`` fields, the onset and sample fields.
     """
 
     name = "tracker"
 
-    def __init__(self, reference_thigh_deg, reference_knee_deg, config: PhaseConfig | None = None,
-                 expected_swing_s: float | None = None):
+    def __init__(self, *, reference_thigh_deg, reference_knee_deg, expected_swing_s: float | None = None,
+                 config: PhaseConfig | None = None):
         c = self.config = config or PhaseConfig()
         rs = check_reference_range(_as_reference(reference_thigh_deg, "reference_thigh_deg", 8),
                                    "reference_thigh_deg", c)

@@ -95,7 +95,8 @@ def progress_errors(trials: Dataset, thigh_ref_deg: np.ndarray, knee_ref_deg: np
     for i in range(len(trials)):
         t, y = stream_of_trial(trials.pre_thigh_deg[i], trials.thigh_deg[i], trials.swing_duration_s[i],
                                pre_fraction, rate_hz)
-        est = estimator_cls(thigh_ref_deg[i], knee_ref_deg[i], phase_cfg)
+        est = estimator_cls(reference_thigh_deg=thigh_ref_deg[i], reference_knee_deg=knee_ref_deg[i],
+                            config=phase_cfg)
         prog = _progress_array(run_stream(est, t, y), len(t))
         sw = t >= 0.0
         truth = np.clip(t[sw] / float(trials.swing_duration_s[i]), 0.0, 1.0)

@@ -106,20 +106,26 @@ def make_method(name: str, thigh_ref_deg: np.ndarray, knee_ref_deg: np.ndarray, 
     from obstacle_phase.phase import PhaseEstimator
 
     if name == "estimator":
-        return PhaseEstimator(thigh_ref_deg, knee_ref_deg, config=phase_cfg)
+        return PhaseEstimator(reference_thigh_deg=thigh_ref_deg, reference_knee_deg=knee_ref_deg,
+                              config=phase_cfg)
     if name == "tracker":
         from obstacle_phase.phase.tracker import ProgressTracker
 
-        return ProgressTracker(thigh_ref_deg, knee_ref_deg, phase_cfg, expected_swing_s=mean_train_duration_s)
+        return ProgressTracker(reference_thigh_deg=thigh_ref_deg, reference_knee_deg=knee_ref_deg,
+                               expected_swing_s=mean_train_duration_s, config=phase_cfg)
     from obstacle_phase.phase import baselines as B
 
     # the baselines share the estimator's onset detection and sample checks through its PhaseConfig
     if name == "time_based":
-        return B.TimeBasedEstimator(mean_train_duration_s, knee_ref_deg, config=phase_cfg)
+        return B.TimeBasedEstimator(reference_knee_deg=knee_ref_deg,
+                                    mean_swing_duration_s=mean_train_duration_s,
+                                    config=phase_cfg)
     if name == "piecewise_linear":
-        return B.PiecewiseLinearEstimator(thigh_ref_deg, knee_ref_deg, config=phase_cfg)
+        return B.PiecewiseLinearEstimator(reference_thigh_deg=thigh_ref_deg, reference_knee_deg=knee_ref_deg,
+                                          config=phase_cfg)
     if name == "phase_portrait":
-        return B.PhasePortraitEstimator(thigh_ref_deg, knee_ref_deg, mean_train_duration_s, config=phase_cfg)
+        return B.PhasePortraitEstimator(reference_thigh_deg=thigh_ref_deg, reference_knee_deg=knee_ref_deg,
+                                        mean_swing_duration_s=mean_train_duration_s, config=phase_cfg)
     raise ValueError(f"method: expected one of estimator, tracker, time_based, piecewise_linear, phase_portrait, "
                      f"got {name!r}")
 
