@@ -8,6 +8,7 @@ from matplotlib import image as mpimg
 from test_segmentation import _write_inputs
 
 from obstacle_phase.config import PlotConfig, SegmentConfig
+from obstacle_phase.figures.fig3 import CAPTION as FIG3_CAPTION
 from obstacle_phase.figures.fig3 import plot_fig3
 from obstacle_phase.figures.table1 import write_table1
 from obstacle_phase.segmentation import segment_dataset
@@ -48,7 +49,8 @@ def test_fig3_writes_png_and_pdf_with_a_caption_naming_fig3(tmp_path):
     segment_dataset(angles, trials, SegmentConfig(), 0, tmp_path / "s.parquet", tmp_path / "d.npz")
     png, pdf = tmp_path / "fig3.png", tmp_path / "fig3.pdf"
     caption = plot_fig3(angles, tmp_path / "s.parquet", PlotConfig(dpi=60), png=png, pdf=pdf)
-    assert caption.startswith("Fig. 3.") and "8 trials" in caption and "20 %" in caption
+    assert caption.startswith(FIG3_CAPTION) and "Fig. 3" in caption
+    assert "8 trials" in caption and "20 %" in caption  # this run's facts after the caption
     img = mpimg.imread(png)
     assert img.shape[0] > 100 and img.shape[1] > 100
     # the magenta and green lines are both drawn (pixels close to their colours)

@@ -21,6 +21,14 @@ from obstacle_phase.figures.common import apply_style, save_figure
 PRE_COLOUR = "#d62ad6"  # magenta, as the paper
 TARGET_COLOUR = "#1a9a3a"  # green, as the paper
 
+#: the figure's caption, written once: the footer of the saved figure and the report's
+#: ``workflow/report/fig3.rst`` (tests/workflow/test_captions.py keeps them equal)
+CAPTION = ("Reproduces the paper's Fig. 3: hip (thigh) against knee angle of the trailing leg during obstacle "
+           "crossing, one line per trial, each loop running clockwise from its swing-onset circle (the thigh "
+           "minimum). Magenta: the pre-angle, the thigh before that minimum over segment.pre_fraction of the "
+           "target's length; green: the target 'Angle' segment from that minimum to the next knee minimum, the "
+           "network's prediction target (METHOD sections 2-3).")
+
 
 def plot_fig3(angles_path: Path, segments_path: Path, plot_cfg, png: Path | None = None,
               pdf: Path | None = None):
@@ -74,11 +82,8 @@ def plot_fig3(angles_path: Path, segments_path: Path, plot_cfg, png: Path | None
     ax.set_title(f"Trailing leg during obstacle crossing: {n} trials, subject{'s' if len(subjects) > 1 else ''} "
                  f"{', '.join(subjects)}", fontsize=9)
     sources = sorted({"synthetic" if s == "synthetic" else "real" for s in segments["source"].astype(str)})
-    caption = (f"Fig. 3. Hip (thigh) and knee angle correspondence of the trailing leg during obstacle crossing, "
-               f"one line per trial ({n} trials, {' + '.join(sources)} data). Magenta: pre-angle, the thigh "
-               f"before the swing-onset thigh minimum over {pre_pct:g} % of the target's length; green: the "
-               "target 'Angle' segment from that minimum to the next knee minimum, the network's prediction "
-               "target. Each loop runs clockwise from its onset circle.")
+    caption = (f"{CAPTION} This run: {n} trials, {' + '.join(sources)} data, pre-angle {pre_pct:g} % of the "
+               "target's length.")
     fig.tight_layout()
     # room below the axis label for the four-line caption that save_figure adds at the bottom
     fig.subplots_adjust(bottom=0.27)

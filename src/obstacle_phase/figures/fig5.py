@@ -15,6 +15,14 @@ from matplotlib.lines import Line2D
 
 from obstacle_phase.figures.common import apply_style, save_figure
 
+#: the figure's caption, written once: the footer of the saved figure and the report's
+#: ``workflow/report/fig5.rst`` (tests/workflow/test_captions.py keeps them equal)
+CAPTION = ("Reproduces the paper's Fig. 5: predicted (dashed) vs true (solid) trailing thigh and knee "
+           "trajectories over the obstacle-crossing swing for every held-out test trial, one shade per trial. "
+           "Prediction: the mean over the model seeds of the GA-selected network retrained on all training "
+           "trials; knee after the local onset adjustment (METHOD section 4). Panel titles: normalised RMSE (% "
+           "of the true range) and Pearson r, averaged over trials and seeds.")
+
 
 def plot_fig5(pred: dict, plot_cfg, png: Path | None = None, pdf: Path | None = None,
               metrics: dict | None = None) -> str:
@@ -46,10 +54,8 @@ def plot_fig5(pred: dict, plot_cfg, png: Path | None = None, pdf: Path | None = 
                Line2D([], [], color="0.3", lw=1.2, ls="--", label="predicted")]
     axes[1].legend(handles=handles, loc="lower left", fontsize=8, title=f"{n} test trials, one shade each",
                    title_fontsize=7)
-    fig.tight_layout(rect=(0, 0.1, 1, 1))  # room for the two-line caption below
+    fig.tight_layout(rect=(0, 0.14, 1, 1))  # room for the three-line caption below
     n_seeds = pred["thigh_pred_deg"].shape[0]
-    caption = (f"Reproduces the paper's Fig. 5: predicted (dashed, mean of {n_seeds} model seed(s)) vs true "
-               f"(solid) trailing thigh and knee trajectories over the obstacle-crossing swing, {n} held-out test "
-               "trials, one shade per trial; knee after the local onset adjustment (METHOD section 4).")
+    caption = f"{CAPTION} This run: {n} test trials, {n_seeds} model seed(s)."
     save_figure(fig, plot_cfg, png=png, pdf=pdf, caption=caption)
     return caption

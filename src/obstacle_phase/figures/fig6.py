@@ -13,6 +13,13 @@ import pandas as pd
 
 from obstacle_phase.figures.common import apply_style, plt, save_figure
 
+#: the figure's caption, written once: the footer of the saved figure and the report's
+#: ``workflow/report/fig6.rst`` (tests/workflow/test_captions.py keeps them equal)
+CAPTION = ("Reproduces the paper's Fig. 6: effect of noise on gait phase prediction. Bars: the estimator's "
+           "progress RMSE per noise level (mean over noise seeds, +-1 SD); inset: the match with the largest "
+           "error at the inset's level, sigma 2.825 deg or the nearest level of a coarser sweep (CS with noise, "
+           "true CS, matched part of the reference, predicted thigh RS).")
+
 
 def plot_fig6(summary: pd.DataFrame, inset: dict, plot_cfg, *, png: Path, pdf: Path | None = None) -> None:
     """Bars of the estimator's progress RMSE (% of the cycle) per sigma with +-1 SD over noise seeds, and the
@@ -57,6 +64,4 @@ def plot_fig6(summary: pd.DataFrame, inset: dict, plot_cfg, *, png: Path, pdf: P
                   f"error {100 * float(inset['update_error']):.1f} %", fontsize=6)
     ins.legend(fontsize=5, loc="lower right")
     save_figure(fig, plot_cfg, png=png, pdf=pdf,
-                caption="Reproduces the paper's Fig. 6: effect of noise on gait phase prediction. Bars: progress "
-                        "RMSE per noise level; inset: the match with the largest error at the inset's level "
-                        "(CS with noise, true CS, matched part, RS).")
+                caption=CAPTION)

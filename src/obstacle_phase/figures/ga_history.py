@@ -13,6 +13,12 @@ from matplotlib.ticker import MaxNLocator
 
 from obstacle_phase.figures.common import apply_style, save_figure
 
+#: the figure's caption, written once: the footer of the saved figure and the report's
+#: ``workflow/report/ga_history.rst`` (tests/workflow/test_captions.py keeps them equal)
+CAPTION = ("GA history of the paper's genetic architecture search (section II-B; METHOD section 5): best and "
+           "mean fitness per generation (w1 progress RMSE % + w2 angle RMSE deg + w3 modelled inference cost "
+           "ms, lower is better); right: the best candidate's three terms per generation.")
+
 
 def plot_ga_history(history: pd.DataFrame, plot_cfg, png: Path | None = None, pdf: Path | None = None) -> str:
     """Draw best and mean fitness per generation (and the best candidate's terms) from ``history.csv``."""
@@ -41,8 +47,6 @@ def plot_ga_history(history: pd.DataFrame, plot_cfg, png: Path | None = None, pd
     ax2.legend(fontsize=7)
     fig.tight_layout(rect=(0, 0.1, 1, 1))  # room for the two-line caption below
     pop = int(history.groupby("generation").size().max())
-    caption = (f"GA history (the paper's genetic architecture search, section II-B; METHOD section 5): best and "
-               f"mean fitness per generation, population {pop}, {len(g)} generations; right: the best "
-               "candidate's progress RMSE, angle RMSE and modelled inference cost.")
+    caption = f"{CAPTION} This run: population {pop}, {len(g)} generations."
     save_figure(fig, plot_cfg, png=png, pdf=pdf, caption=caption)
     return caption

@@ -16,6 +16,15 @@ from obstacle_phase.errors import DataError
 from obstacle_phase.figures.common import apply_style, save_figure
 from obstacle_phase.figures.fig3 import PRE_COLOUR, TARGET_COLOUR
 
+#: the figure's caption, written once: the footer of the saved figure and the report's
+#: ``workflow/report/real_kiel_swing.rst`` (tests/workflow/test_captions.py keeps them equal)
+CAPTION = ("Fig. 3 reproduced on a real crossing: the trailing (left) leg of the Kiel validation recording "
+           "(Warmerdam et al. 2021, BIDS-motion, optical markers, mocap only). Thigh = iliac (ASIS) marker to a "
+           "virtual knee point (functional knee centre of the thigh and shank clusters: the set has no knee "
+           "marker); knee = thigh minus shank (knee point to malleolus). Magenta: pre-angle window before the "
+           "thigh minimum; green: target from that minimum to the next knee minimum. Left: against time; right: "
+           "the thigh-knee plane of Fig. 3.")
+
 
 def plot_kiel_swing(angles_path: Path, segments_path: Path, trials_path: Path, plot_cfg,
                     png: Path) -> str:
@@ -61,13 +70,8 @@ def plot_kiel_swing(angles_path: Path, segments_path: Path, trials_path: Path, p
     height = float(row["obstacle_height_mm"])
     fig.suptitle(f"Kiel validation set, sub-{row['subject']} obstacleHigh: trailing (left) leg over a "
                  f"{height:.0f} mm obstacle", fontsize=9)
-    caption = (f"Fig. 3 reproduced on a real crossing (Warmerdam et al. 2021, Kiel BIDS-motion, "
-               f"{trials['source'].iloc[0] if len(trials) else ''}): optical markers at "
-               f"{float(row['mocap_rate_hz']):.2f} Hz, mocap only. Thigh = iliac (ASIS) marker to a virtual knee "
-               "point (functional knee centre of the thigh and shank clusters: the set has no knee marker); "
-               "knee = thigh - shank (knee point to malleolus). Magenta: pre-angle window "
-               f"({t_on - t0:.2f} s before the thigh minimum); green: target from that minimum to the next knee "
-               f"minimum ({t1 - t_on:.2f} s swing). Left: against time; right: the thigh-knee plane of Fig. 3.")
+    caption = (f"{CAPTION} This recording: {trials['source'].iloc[0] if len(trials) else ''}, "
+               f"{float(row['mocap_rate_hz']):.2f} Hz; pre-angle {t_on - t0:.2f} s, swing {t1 - t_on:.2f} s.")
     fig.tight_layout(rect=(0, 0.17, 1, 0.95))
     save_figure(fig, plot_cfg, png=png, caption=caption)
     return caption

@@ -9,6 +9,13 @@ import pandas as pd
 from obstacle_phase.figures._methods import label, method_colours, method_style
 from obstacle_phase.figures.common import apply_style, plt, save_figure
 
+#: the figure's caption, written once: the footer of the saved figure and the report's
+#: ``workflow/report/noise_baselines.rst`` (tests/workflow/test_captions.py keeps them equal)
+CAPTION = ("Extends the paper's Fig. 6 to the baselines it names but never measures: progress RMSE and phase "
+           "accuracy over the noise sigma for the estimator, the time-based estimate, piecewise linear between "
+           "thigh extrema and the thigh phase portrait, on the same noisy streams (band: +-1 SD over noise "
+           "seeds).")
+
 
 def plot_noise_baselines(summary: pd.DataFrame, plot_cfg, *, png: Path) -> None:
     """Progress RMSE (% of cycle) and phase accuracy (% of updates within the table's ``tolerance``) over the noise
@@ -31,6 +38,4 @@ def plot_noise_baselines(summary: pd.DataFrame, plot_cfg, *, png: Path) -> None:
     axes[1].legend(fontsize=6, loc="lower left")
     fig.subplots_adjust(bottom=0.24, wspace=0.3)  # room for the axis labels and the caption below them
     save_figure(fig, plot_cfg, png=png,
-                caption="Extends the paper's Fig. 6 to the baselines it names but never measures: time-based, "
-                        "piecewise linear between thigh extrema and thigh phase portrait, on the same noisy "
-                        "streams.")
+                caption=CAPTION)

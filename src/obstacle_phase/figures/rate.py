@@ -9,6 +9,12 @@ import pandas as pd
 from obstacle_phase.figures._methods import label, method_colours, method_style
 from obstacle_phase.figures.common import apply_style, plt, save_figure
 
+#: the figure's caption, written once: the footer of the saved figure and the report's
+#: ``workflow/report/rate_figure.rst`` (tests/workflow/test_captions.py keeps them equal)
+CAPTION = ("Reproduces the paper's sampling-rate test (section IV, 25-150 Hz): phase accuracy, progress RMSE "
+           "and knee-command RMSE of the estimator and of each baseline per sensor rate, error bars one SD over "
+           "model seeds.")
+
 
 def plot_rate(rate_acc: pd.DataFrame, plot_cfg, *, png: Path) -> None:
     """Three panels over the sensor rate (Hz): phase accuracy (% of updates within the table's ``tolerance``), progress
@@ -32,5 +38,4 @@ def plot_rate(rate_acc: pd.DataFrame, plot_cfg, *, png: Path) -> None:
     axes[0].legend(fontsize=6, loc="lower right")
     fig.subplots_adjust(bottom=0.24, wspace=0.35)  # room for the axis labels and the caption below them
     save_figure(fig, plot_cfg, png=png,
-                caption="Reproduces the paper's sampling-rate test (section IV, 25-150 Hz): phase accuracy, "
-                        "progress RMSE and knee-command RMSE of the estimator and the baselines per rate.")
+                caption=CAPTION)

@@ -10,6 +10,14 @@ import pandas as pd
 from obstacle_phase.figures._methods import label, method_colours, method_style
 from obstacle_phase.figures.common import apply_style, plt, save_figure
 
+#: the figure's caption, written once: the footer of the saved figure and the report's
+#: ``workflow/report/real_phase_figure.rst`` (tests/workflow/test_captions.py keeps them equal)
+CAPTION = ("Tests the paper's section IV claims (100 % phase accuracy at 25-150 Hz; progress RMSE within 2.4 % "
+           "up to sigma 3 deg) on real crossings: Xu et al. 2025 hip angles, 75-300 mm obstacles, each swing "
+           "streamed with its preceding stance on a drawn clock. Accuracy and progress RMSE of every method per "
+           "sampling rate and per noise level, for both reference kinds; the paper's claims in grey; thin dotted "
+           "lines: the held-out subjects alone.")
+
 REFERENCE_LABELS = {"loo_mean": "reference: leave-one-out mean (good predictor)",
                     "loo_perturbed": "reference: that mean perturbed as a network errs"}
 
@@ -60,8 +68,6 @@ def plot_real_phase(table: pd.DataFrame, plot_cfg, *, png: Path, paper_accuracy_
         axes[i, 2].set_xlabel(f"noise sigma on the thigh (deg), {noise_rate:g} Hz")
     axes[0, 0].plot([], [], color="0.3", lw=0.8, linestyle=":", label=f"held-out subjects{held_name}")
     axes[0, 0].legend(fontsize=5.5, loc="lower left")
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    fig.tight_layout(rect=(0, 0.09, 1, 1))  # room for the three-line caption below
     save_figure(fig, plot_cfg, png=png,
-                caption="Tests the paper's section IV claims (100 % phase accuracy at 25-150 Hz; progress RMSE "
-                        "within 2.4 % up to sigma 3 deg) on real crossings: Xu et al. 2025 hip angles, "
-                        "75-300 mm obstacles, each swing streamed with its preceding stance on a drawn clock.")
+                caption=CAPTION)

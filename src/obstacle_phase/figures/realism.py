@@ -9,6 +9,12 @@ import numpy as np
 
 from obstacle_phase.figures.common import apply_style, plt, save_figure
 
+#: the figure's caption, written once: the footer of the saved figure and the report's
+#: ``workflow/report/realism_figure.rst`` (tests/workflow/test_captions.py keeps them equal)
+CAPTION = ("Realism of the synthetic swings (not a paper figure): mean +- between-trial SD of the synthetic "
+           "trailing and leading swings beside the real Xu 2025 crossings, one column per obstacle height (both "
+           "limbs pooled; roles not labelled). Table: results/tables/realism.csv.")
+
 COLORS = {"real": "0.2", "trailing": "tab:blue", "leading": "tab:orange"}
 
 
@@ -42,6 +48,4 @@ def plot_realism(curves: dict, plot_cfg, png: Path, group: str = "calibration") 
     axes[0, 0].legend(fontsize=7, loc="upper left")
     fig.tight_layout()
     save_figure(fig, plot_cfg, png=png,
-                caption=("Realism of the synthetic swings: mean +- between-trial SD, synthetic trailing and "
-                         "leading beside the real Xu 2025 crossings (both limbs pooled; roles not labelled); "
-                         "not a paper figure. Table: results/tables/realism.csv."))
+                caption=CAPTION)
