@@ -4,14 +4,18 @@ Streams a continuous synthetic walk (the default data's test trials one after an
 stand, a level step, the sound leg crossing, the prosthetic leg crossing, a closing step, stand; see
 ``tests/control/walks.py``) through :class:`obstacle_phase.control.CrossingController` with an ONNX model
 (``--model model.onnx``; default: a small model trained here on the default training trials and exported, so
-it runs from a fresh clone) and times every ``step`` (wall clock and thread CPU time).
+it runs from a fresh clone) and times every ``step`` (wall clock and thread CPU time), and inside it the progress
+estimator's ``update`` (the crossing estimator in the crossing state, the level-walking phase portrait
+otherwise), so the controller's own share of each step is the difference, step by step.
 
 Goal: step p99 <= 1 % of the 150 Hz period (66.7 us), crossing steps included. The step that enters a
 crossing (predictor call, estimator build, replay of the samples since the onset) is excluded from the step
-percentiles and reported on its own, with the predictor call's share, and amortised over the steps of a stride.
+percentiles and reported on its own, with the predictor call's share (onnxruntime, and torch over the same
+walk when the model.pt is known), and amortised over the steps of a stride.
 
-The last line is exactly ``controller_latency step_p50_us=<a> step_p99_us=<b> crossing_p99_us=<c>
-entry_p50_us=<d> entry_amortised_us=<e> budget_us=66.7``. Wall-clock on a shared machine: quote it with the load.
+The last line is exactly ``controller_latency step_p50_us=<a> step_p99_us=<b> estimator_p99_us=<c>
+overhead_p99_us=<d> crossing_p99_us=<e> entry_p50_us=<f> entry_amortised_us=<g> budget_us=66.7`` (thread CPU
+time). On a shared machine: quote it with the load.
 """
 
 from __future__ import annotations
@@ -35,27 +39,74 @@ class _TimedPredictor:
         self.us = []
         self.outputs = []
 
-    def predict(self, *a, **k):
-        t0 = time.perf_counter_ns()
+    def predict(self, *a, **k):  # thread CPU time: the call's own work, without preemption
+        t0 = time.thread_time_ns()
         out = self.inner.predict(*a, **k)
-        self.us.append((time.perf_counter_ns() - t0) / 1e3)
+        self.us.append((time.thread_time_ns() - t0) / 1e3)
         self.outputs.append(out)
         return out
+
+
+class _TimedEstimator:
+    """A progress estimator whose ``update`` adds its thread CPU time to ``slot[0]`` (ns); else transparent."""
+
+    def __init__(self, inner, slot):
+        self._inner = inner
+        self._slot = slot
+
+    def update(self, t_s, thigh_deg):
+        c0 = time.thread_time_ns()
+        e = self._inner.update(t_s, thigh_deg)
+        self._slot[0] += time.thread_time_ns() - c0
+        return e
+
+    def __getattr__(self, name):
+        return getattr(self._inner, name)
+
+
+def _run(ctl_mod, pred, walk, repeats, slot):
+    """Every step's (wall us, CPU us, estimator CPU us, state) and the entry steps' wall us."""
+    make = ctl_mod._make_crossing_estimator
+    ctl_mod._make_crossing_estimator = lambda *a, **k: _TimedEstimator(make(*a, **k), slot)
+    try:
+        rows, entry_us = [], []
+        for _ in range(repeats):
+            ctl = ctl_mod.CrossingController(pred, ctl_mod.ControllerConfig())
+            ctl._level = _TimedEstimator(ctl._level, slot)
+            for t, v, h in zip(walk["t_s"].tolist(), walk["thigh_deg"].tolist(), walk["ankle_height_mm"].tolist(),
+                               strict=True):
+                slot[0] = 0
+                c0 = time.thread_time_ns()
+                w0 = time.perf_counter_ns()
+                cmd = ctl.step(t, v, h)
+                w1 = time.perf_counter_ns()
+                c1 = time.thread_time_ns()
+                if cmd.entered:
+                    entry_us.append((w1 - w0) / 1e3)
+                    continue
+                rows.append(((w1 - w0) / 1e3, (c1 - c0) / 1e3, slot[0] / 1e3, cmd.state))
+    finally:
+        ctl_mod._make_crossing_estimator = make
+    return rows, entry_us
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--model", default=None, help="an exported model.onnx (default: train and export a small one)")
+    ap.add_argument("--torch-model", default=None, help="the model.pt it was exported from, to time the torch "
+                    "predictor's call inside the controller too (default: the one trained here, if any)")
     ap.add_argument("--trials", type=int, default=12, help="test trials in the walk")
     ap.add_argument("--repeats", type=int, default=3, help="passes over the walk (a fresh controller each)")
     args = ap.parse_args(argv)
     sys.path.insert(0, str(HERE.parent / "tests" / "control"))
     from walks import synthetic_walk
 
-    from obstacle_phase.control import ControllerConfig, CrossingController
+    import obstacle_phase.control.controller as ctl_mod
     from obstacle_phase.model.onnx import OnnxPredictor
 
+    slot = [0]
     with tempfile.TemporaryDirectory() as tmp:
+        torch_model = args.torch_model
         if args.model:
             onnx_path = Path(args.model)
         else:
@@ -64,68 +115,57 @@ def main(argv=None) -> int:
 
             from obstacle_phase.model.onnx import export_onnx
 
-            onnx_path = export_onnx(_default_model(Path(tmp)), Path(tmp) / "model.onnx")
+            torch_model = _default_model(Path(tmp))
+            onnx_path = export_onnx(torch_model, Path(tmp) / "model.onnx")
         pred = _TimedPredictor(OnnxPredictor.load(onnx_path, threads=1))
         walk, truths, _ = synthetic_walk(args.trials)
-        step_us, step_cpu_us, states, entry_us = [], [], [], []
-        n_entries = 0
-        for _ in range(args.repeats):
-            ctl = CrossingController(pred, ControllerConfig())
-            for t, v, h in zip(walk["t_s"].tolist(), walk["thigh_deg"].tolist(), walk["ankle_height_mm"].tolist(),
-                               strict=True):
-                c0 = time.thread_time_ns()
-                w0 = time.perf_counter_ns()
-                cmd = ctl.step(t, v, h)
-                w1 = time.perf_counter_ns()
-                c1 = time.thread_time_ns()
-                if cmd.entered:
-                    entry_us.append((w1 - w0) / 1e3)
-                    n_entries += 1
-                    continue
-                step_us.append((w1 - w0) / 1e3)
-                step_cpu_us.append((c1 - c0) / 1e3)
-                states.append(cmd.state)
-        # the same crossings through the bare estimator on the same predictions: what the estimator alone costs
-        from obstacle_phase.phase import PhaseEstimator
+        rows, entry_us = _run(ctl_mod, pred, walk, args.repeats, slot)
+        torch_us = []
+        if torch_model:  # the same walk once with the torch predictor: its call as the controller makes it
+            import torch
 
-        est_cpu = []
-        t_all, v_all = walk["t_s"], walk["thigh_deg"]
-        for k, tr in enumerate(truths):
-            th_ref, kn_ref = pred.outputs[k]
-            est = PhaseEstimator(reference_thigh_deg=th_ref, reference_knee_deg=kn_ref)
-            m = (t_all >= tr["onset_t_s"] - 0.15) & (t_all <= tr["end_t_s"])
-            for t, v in zip(t_all[m].tolist(), v_all[m].tolist(), strict=True):
-                c0 = time.thread_time_ns()
-                e = est.update(t, v)
-                c1 = time.thread_time_ns()
-                if e.evaluations:
-                    est_cpu.append((c1 - c0) / 1e3)
-    step_us = np.asarray(step_us)
-    cpu = np.asarray(step_cpu_us)
-    states = np.asarray(states)
-    cross = step_us[states == "crossing"]
-    cross_cpu = cpu[states == "crossing"]
+            from obstacle_phase.model.predictor import Predictor
+
+            torch.set_num_threads(1)
+            torch.set_num_interop_threads(1)
+            tp = _TimedPredictor(Predictor.load(torch_model))
+            _run(ctl_mod, tp, walk, 1, slot)
+            torch_us = tp.us
+    wall = np.array([r[0] for r in rows])
+    cpu = np.array([r[1] for r in rows])
+    est = np.array([r[2] for r in rows])
+    states = np.array([r[3] for r in rows])
     steps_per_stride = len(walk["t_s"]) / max(1, len(truths))  # a crossing per trial
     e50 = float(np.median(entry_us)) if entry_us else float("nan")
     amort = float(np.mean(entry_us)) / steps_per_stride if entry_us else float("nan")
     budget = 0.01 * 1e6 / 150.0
-    print(f"walk: {len(truths)} trials, {len(walk['t_s'])} steps at 150 Hz, {n_entries} crossings entered over "
+    print(f"walk: {len(truths)} trials, {len(walk['t_s'])} steps at 150 Hz, {len(entry_us)} crossings entered over "
           f"{args.repeats} passes; load average {os.getloadavg()[0]:.1f}")
-    for name, x, xc in (("all steps", step_us, cpu), ("crossing", cross, cross_cpu),
-                        ("stance/level", step_us[states != "crossing"], cpu[states != "crossing"])):
-        p = np.percentile(x, [50, 99])
-        pc = np.percentile(xc, [50, 99])
-        print(f"{name:<13} wall p50 {p[0]:7.1f} us p99 {p[1]:7.1f} us | CPU p50 {pc[0]:7.1f} us p99 {pc[1]:7.1f} us "
-              f"({len(x)} steps)")
-    print(f"entry step: p50 {e50:.0f} us, max {max(entry_us):.0f} us (predictor call p50 "
-          f"{np.median(pred.us):.0f} us); amortised over {steps_per_stride:.0f} steps per crossing: {amort:.1f} us")
-    pe = np.percentile(est_cpu, [50, 99])
-    print(f"the estimator alone on the same crossings (PhaseEstimator, in-swing updates): CPU p50 {pe[0]:.1f} us "
-          f"p99 {pe[1]:.1f} us")
+    print("per step, thread CPU us (wall clock adds preemption): the whole step, the progress estimator's update "
+          "inside it (the same steps), and the controller's own share (step - estimator, per step)")
+    print(f"{'steps':<13} {'n':>6} | {'step p50':>8} {'p99':>7} | {'estimator p50':>13} {'p99':>7} | "
+          f"{'overhead p50':>12} {'p99':>7} | {'wall p99':>8}")
+    groups = (("all", np.ones(len(rows), bool)), ("crossing", states == "crossing"),
+              ("level_swing", states == "level_swing"), ("stance", states == "stance"))
+    for name, m in groups:
+        if not m.any():
+            continue
+        sp = np.percentile(cpu[m], [50, 99])
+        ep = np.percentile(est[m], [50, 99])
+        op = np.percentile(cpu[m] - est[m], [50, 99])
+        print(f"{name:<13} {int(m.sum()):>6} | {sp[0]:8.1f} {sp[1]:7.1f} | {ep[0]:13.1f} {ep[1]:7.1f} | "
+              f"{op[0]:12.1f} {op[1]:7.1f} | {np.percentile(wall[m], 99):8.1f}")
+    ps = f"predictor call, thread CPU p50 {np.median(pred.us):.0f} us (onnxruntime)"
+    if torch_us:
+        ps += f", {np.median(torch_us):.0f} us (torch, same walk: {np.median(torch_us) / np.median(pred.us):.1f}x)"
+    print(f"entry step (wall): p50 {e50:.0f} us, max {max(entry_us):.0f} us ({ps}); amortised over "
+          f"{steps_per_stride:.0f} steps per crossing: {amort:.1f} us")
     print(f"budget: 1 % of the 150 Hz period = {budget:.1f} us")
-    print(f"controller_latency step_p50_us={np.percentile(step_us, 50):.1f} step_p99_us={np.percentile(step_us, 99):.1f} "
-          f"crossing_p99_us={np.percentile(cross, 99):.1f} entry_p50_us={e50:.0f} entry_amortised_us={amort:.1f} "
-          f"budget_us={budget:.1f}")
+    cross = states == "crossing"
+    print(f"controller_latency step_p50_us={np.percentile(cpu, 50):.1f} step_p99_us={np.percentile(cpu, 99):.1f} "
+          f"estimator_p99_us={np.percentile(est, 99):.1f} overhead_p99_us={np.percentile(cpu - est, 99):.1f} "
+          f"crossing_p99_us={np.percentile(cpu[cross], 99):.1f} entry_p50_us={e50:.0f} "
+          f"entry_amortised_us={amort:.1f} budget_us={budget:.1f}")
     return 0
 
 

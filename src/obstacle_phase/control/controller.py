@@ -354,7 +354,13 @@ class CrossingController:
     def _to_stance(self) -> None:
         self.state = STANCE
         self._level.reset()
-        self._est = None
+        self._progress = 0.0
+        self._set_point = self.config.stance_knee_deg
+
+    def _end_crossing(self) -> None:
+        """Back to stance after a crossing. The level estimator was reset at the entry, and the crossing
+        estimator is kept until the next entry replaces it, so this step frees and resets nothing."""
+        self.state = STANCE
         self._progress = 0.0
         self._set_point = self.config.stance_knee_deg
 
@@ -394,10 +400,14 @@ class CrossingController:
             return self._enter_fault(t, f"crossing estimator not built: {' '.join(str(exc).split())}",
                                      entry_us=(time.perf_counter_ns() - t_start) / 1e3)
         self.state = CROSSING
-        self._est = est
+        self._est = est  # the previous crossing's estimator is freed here, on the (amortised) entry step
+        # the level-walking estimator is not fed during the crossing: reset it now, not on the crossing's
+        # last step (a reset on a cold cache costs tens of us there, measured: docs/control_measurements.md)
+        self._level.reset()
         self._swing_t0 = onset_t
         self._thigh_ref = thigh_ref
         self._knee_ref = knee_ref
+        self._knee_ref0 = float(knee_ref[0])
         self.prediction = (thigh_ref, knee_ref)
         tr, vr = self._thigh.between(onset_t - c.entry_replay_s, t)
         e = None
@@ -418,15 +428,16 @@ class CrossingController:
         c = self.config
         self._last_valid_t = t
         if e.onset:
-            self._progress = float(e.progress)
+            progress = self._progress = float(e.progress)
             self._set_point = float(e.knee_command_deg)
-            self._match = (int(e.match_end), float(e.cost), tuple(float(x) for x in e.params))
+            q = e.params
+            self._match = (int(e.match_end), float(e.cost), (float(q[0]), float(q[1]), float(q[2])))
         else:  # the estimator has not confirmed the onset yet: hold the prediction's start
-            self._progress = 0.0
-            self._set_point = float(self._knee_ref[0])
+            progress = self._progress = 0.0
+            self._set_point = self._knee_ref0
         cmd = self._command(t, True, entered=entered, entry_us=entry_us)
-        if self._progress >= c.end_progress or t - self._swing_t0 > c.max_crossing_swing_s:
-            self._to_stance()
+        if progress >= c.end_progress or t - self._swing_t0 > c.max_crossing_swing_s:
+            self._end_crossing()
         return cmd
 
     # -------------------------------------------------------------------------------------------- faults
