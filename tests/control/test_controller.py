@@ -180,3 +180,36 @@ def test_the_controller_runs_without_torch(walk, tmp_path):
     """)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
     assert out.returncode == 0, out.stderr[-2000:]
+
+
+def test_thigh_trigger_enters_every_crossing_mid_swing_from_the_prosthetic_thigh_alone(walk):
+    """trigger="thigh": the prosthetic thigh rising faster than trigger_thigh_rate_deg_s enters the crossing
+    during that swing, with no flag and no sound-ankle trigger. On this synthetic walk the crossing swings rise
+    at 307-331 deg/s, the level steps from standing at 55-216 deg/s: one of the four level steps (216 deg/s)
+    is entered too (the threshold was set on the real Awinda laps, docs/control_measurements.md)."""
+    w, truths, ds = walk
+    cmds = run(CrossingController(OraclePredictor(ds), ControllerConfig(trigger="thigh")), w)
+    ent = entries(cmds)
+    assert all(e.trigger == "thigh" for e in ent)
+    for tr in truths:
+        inside = [e for e in ent if tr["onset_t_s"] <= e.t_s <= tr["onset_t_s"] + 0.1]
+        assert len(inside) == 1  # within 100 ms of the swing onset
+    assert len(ent) - len(truths) <= 1
+    # a threshold above every swing's rate and angle enters nothing
+    quiet = ControllerConfig(trigger="thigh", trigger_thigh_rate_deg_s=1000.0, trigger_thigh_deg=80.0)
+    assert not entries(run(CrossingController(OraclePredictor(ds), quiet), w))
+
+
+@pytest.mark.parametrize(("trigger", "turned_on"), [("flag_thigh", {"flag", "thigh"}), ("ankle_thigh", {"ankle", "thigh"}),
+                                                    ("all", {"flag", "ankle", "thigh"}), ("thigh", {"thigh"}),
+                                                    ("both", {"flag", "ankle"})])
+def test_trigger_combinations_turn_on_their_triggers(trigger, turned_on):
+    from obstacle_phase.control.config import trigger_set
+
+    assert trigger_set(ControllerConfig(trigger=trigger).trigger) == turned_on
+
+
+@pytest.mark.parametrize("trigger", ["flag+thigh", "both_thigh", "knee", ""])
+def test_unknown_trigger_combinations_are_refused(trigger):
+    with pytest.raises(ConfigError, match="control.trigger"):
+        ControllerConfig(trigger=trigger)

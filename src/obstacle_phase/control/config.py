@@ -16,11 +16,26 @@ from obstacle_phase.phase.config import PhaseConfig
 
 
 class Trigger(enum.StrEnum):
-    """How a crossing is announced (``ControllerConfig.trigger``)."""
+    """How a crossing is announced (``ControllerConfig.trigger``): one of the three triggers (flag, ankle,
+    thigh) or a set of them (both = flag and ankle, flag_thigh, ankle_thigh, all three)."""
 
     flag = "flag"
     ankle = "ankle"
     both = "both"
+    thigh = "thigh"
+    flag_thigh = "flag_thigh"
+    ankle_thigh = "ankle_thigh"
+    all = "all"
+
+
+_TRIGGER_SETS = {"flag": ("flag",), "ankle": ("ankle",), "both": ("flag", "ankle"), "thigh": ("thigh",),
+                 "flag_thigh": ("flag", "thigh"), "ankle_thigh": ("ankle", "thigh"),
+                 "all": ("flag", "ankle", "thigh")}
+
+
+def trigger_set(trigger) -> frozenset:
+    """The triggers ("flag", "ankle", "thigh") a ``ControllerConfig.trigger`` value turns on."""
+    return frozenset(_TRIGGER_SETS[str(trigger)])
 
 
 def normative_level_swing(n: int = 101) -> tuple[np.ndarray, np.ndarray]:
@@ -64,7 +79,10 @@ class ControllerConfig:
     # --- crossing trigger ---
     trigger: Trigger = param(Trigger.both, doc="flag (the paper's assumption: the caller says a crossing comes, "
                              "step(..., crossing_flag=True)), ankle (the sound ankle rising more than "
-                             "trigger_ankle_rise_mm above its ground level) or both")
+                             "trigger_ankle_rise_mm above its ground level: the sound leg crossed first, the "
+                             "prosthetic leg trails), both (flag and ankle), thigh (the prosthetic leg's own "
+                             "swing: its thigh rising faster than trigger_thigh_rate_deg_s or above "
+                             "trigger_thigh_deg, entered mid-swing), flag_thigh, ankle_thigh or all")
     trigger_ankle_rise_mm: float = param(200.0, doc="automatic trigger: the sound ankle's rise above ground that "
                                          "marks an obstacle step, mm. Level walking lifts the malleolus well "
                                          "under this; a crossing of a 150-300 mm obstacle lifts it 300-500 mm",
@@ -79,6 +97,18 @@ class ControllerConfig:
                                       "ground, s", gt=0.0, le=3600.0)
     armed_timeout_s: float = param(3.0, doc="a crossing armed by a trigger is dropped if no trailing swing "
                                    "starts within this, s", gt=0.0, le=3600.0)
+    trigger_thigh_rate_deg_s: float = param(199.0, doc="thigh trigger: a level swing whose thigh rises faster "
+                                            "than this over the last trigger_thigh_rate_window_s is an obstacle "
+                                            "crossing, deg/s. Set on the Awinda laps' second pass only (34-58 s, "
+                                            "both legs; the other passes held out, docs/control_measurements.md): "
+                                            "its level strides rise at <= 166 deg/s, its crossing strides at >= "
+                                            "232 deg/s; 199 is the middle", gt=0.0, le=1e4)
+    trigger_thigh_rate_window_s: float = param(0.05, doc="the time base of that rate, s (two samples at 40 Hz, "
+                                               "eight at 150 Hz: sample noise at high rates does not count)",
+                                               gt=0.0, le=10.0)
+    trigger_thigh_deg: float = param(48.5, doc="... or whose thigh rises above this, deg (a slow high lift). "
+                                     "Same pass: level strides peak at <= 37.2 deg, crossing strides at >= 59.9 "
+                                     "deg; 48.5 is the middle", gt=0.0, le=180.0)
 
     # --- the predictor's inputs at crossing entry (as segmentation cuts them) ---
     pre_fraction: float = param(0.2, doc="the pre-angle window is this share of the expected crossing swing, "

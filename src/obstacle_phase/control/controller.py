@@ -33,7 +33,12 @@ Trigger (``trigger``): ``"flag"`` (``crossing_flag=True`` on any step before the
 the crossing is known), ``"ankle"`` (the sound ankle rises more than ``trigger_ankle_rise_mm`` above its
 ground level) or ``"both"``. Either way the ankle window is the sound ankle's last lift, and the crossing is
 entered at the first prosthetic swing onset after that lift has landed (the sound leg leads, METHOD
-section 3); a trigger not followed by a swing within ``armed_timeout_s`` is dropped.
+section 3); a trigger not followed by a swing within ``armed_timeout_s`` is dropped. ``"thigh"`` (alone, or
+with the others: ``"flag_thigh"``, ``"ankle_thigh"``, ``"all"``) is the prosthetic leg's own lift: a level swing whose thigh rises faster than
+``trigger_thigh_rate_deg_s`` or above ``trigger_thigh_deg`` becomes a crossing on that step (entered
+mid-swing: the estimator is built on the prediction and replayed the swing so far; the ankle window is the
+sound ankle's last lift). On the real Awinda laps each crossing is one leg's high stride with level strides
+of the other leg around it, which the sound-leg triggers cannot see (docs/control_measurements.md).
 
 Run time: NumPy and numba only (the estimator's kernels), no torch: with an ONNX model
 (:class:`~obstacle_phase.model.onnx.OnnxPredictor`) the whole loop runs without torch. Per step it is O(1)
@@ -49,7 +54,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from obstacle_phase.control.config import ControllerConfig
+from obstacle_phase.control.config import ControllerConfig, trigger_set
 from obstacle_phase.phase.baselines import PhasePortraitEstimator
 
 STANCE, LEVEL_SWING, CROSSING, FAULT = "stance", "level_swing", "crossing", "fault"
@@ -149,6 +154,10 @@ class CrossingController:
     def __init__(self, predictor, config: ControllerConfig | None = None):
         self.config = c = config or ControllerConfig()
         self.predictor = predictor
+        triggers = trigger_set(c.trigger)
+        self._flag_trigger = "flag" in triggers
+        self._ankle_trigger = "ankle" in triggers
+        self._thigh_trigger = "thigh" in triggers
         self.ankle_length = int(predictor.shapes.ankle_length)
         self.pre_length = int(predictor.shapes.pre_length)
         self._level_knee = np.asarray(c.level_knee_deg, float)
@@ -224,7 +233,7 @@ class CrossingController:
         if good_time:
             self._last_t = t
             self._track_ankle(t, _finite_or(ankle_height_mm, math.nan))
-            if crossing_flag and c.trigger in ("flag", "both"):
+            if crossing_flag and self._flag_trigger:
                 self._on_flag(t)
             self._update_arming(t)
         tt = t if math.isfinite(t) else self._last_t
@@ -272,7 +281,7 @@ class CrossingController:
         if not self._lift_triggered:
             if self._flag_pending:
                 self._lift_triggered = "flag"
-            elif c.trigger in ("ankle", "both") and rise > c.trigger_ankle_rise_mm:
+            elif self._ankle_trigger and rise > c.trigger_ankle_rise_mm:
                 self._lift_triggered = "ankle"
         still = math.isfinite(self._still_t) and t - self._still_t >= c.ankle_still_s
         if (still and rise < 0.5 * self._lift_peak) or rise <= c.ankle_ground_tolerance_mm:
@@ -341,6 +350,11 @@ class CrossingController:
                     self._set_point = float(e.knee_command_deg)
             return self._command(t, True)
         # level swing
+        if self._thigh_trigger and self._thigh_lifts(t, v):
+            window = self._window or self._last_lift
+            if window is not None:  # the sound ankle's last lift is the predictor's ankle window
+                self._window, self._armed = window, "thigh"
+                return self._enter_crossing(t, self._swing_t0)
         self._progress = float(e.progress)
         self._set_point = float(e.knee_command_deg)
         self._swing_max = max(self._swing_max, v)
@@ -350,6 +364,22 @@ class CrossingController:
             self._to_stance()
             return cmd
         return self._command(t, True)
+
+    def _thigh_lifts(self, t: float, v: float) -> bool:
+        """The "thigh" trigger: this level swing's thigh is above ``trigger_thigh_deg`` or rose faster than
+        ``trigger_thigh_rate_deg_s`` over the last ``trigger_thigh_rate_window_s`` (the wearer lifting the leg over an
+        obstacle: a crossing of the prosthetic leg's own, not the trailing-leg case of the paper)."""
+        c = self.config
+        if v >= c.trigger_thigh_deg:
+            return True
+        r = self._thigh
+        w = c.trigger_thigh_rate_window_s
+        for k in range(1, min(r.n, r.cap)):  # the latest sample at least w before this one
+            i = (r.n - 1 - k) % r.cap
+            dt = t - float(r.t[i])
+            if dt >= w:
+                return (v - float(r.v[i])) / dt >= c.trigger_thigh_rate_deg_s
+        return False
 
     def _to_stance(self) -> None:
         self.state = STANCE
