@@ -41,7 +41,7 @@ def slow_lanes(cs, rs, l1, s_y, t_y, n_lanes, n_matched, band, end_lo, end_hi, a
     ``n_lanes`` and ``abandon_at`` are accepted for the signature and ignored (one lane, no bound)."""
     n_rows, m_cols = cs.shape[0], rs.shape[0]
     band_min, band_frac, warp_penalty, cost_mode, norm = band
-    rows, plen, seg, res, _cell = work
+    rows, plen, seg, res = work
     slope, h, hi, j_max = band_geometry(n_rows, m_cols, l1, n_matched, band_min, band_frac)
     sq = cost_mode == COST_SQUARED
     shift = 0.5 if cost_mode == COST_SEGMENT else 0.0

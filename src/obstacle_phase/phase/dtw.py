@@ -76,14 +76,12 @@ class Work(NamedTuple):
     seg: np.ndarray
     #: (L, 4) per-lane result: RES_COST, RES_END, RES_RAW, RES_FRAC
     res: np.ndarray
-    #: (M,) the local costs of the row being computed
-    cell: np.ndarray
 
 
 def make_work(n_lanes: int, m_cols: int) -> Work:
     """Buffers for :func:`banded_open_end_lanes` with up to ``n_lanes`` lanes over ``m_cols`` RS' columns."""
     return Work(np.empty((2, n_lanes, m_cols)), np.empty((2, n_lanes, m_cols), dtype=np.int64),
-                np.empty((2, n_lanes, m_cols)), np.empty((n_lanes, 4)), np.empty(m_cols))
+                np.empty((2, n_lanes, m_cols)), np.empty((n_lanes, 4)))
 
 
 @nb.njit(cache=True, nogil=True, inline="always")
@@ -254,7 +252,7 @@ def banded_open_end_lanes(cs, rs, l1, s_y, t_y, n_lanes, n_matched, band, end_lo
     n_rows = cs.shape[0]
     m_cols = rs.shape[0]
     band_min, band_frac, warp_penalty, cost_mode, norm = band
-    rows, plen, seg, res, cell = work
+    rows, plen, seg, res = work
     slope, h, hi, j_max = band_geometry(n_rows, m_cols, l1, n_matched, band_min, band_frac)
     segment = cost_mode == COST_SEGMENT
     sq = cost_mode == COST_SQUARED
@@ -275,9 +273,13 @@ def banded_open_end_lanes(cs, rs, l1, s_y, t_y, n_lanes, n_matched, band, end_lo
         denom = 1.0
     for q in range(n_lanes):
         fill_segments(rs, s_y[q], t_y[q], j_max, segment, seg, q)
-    # Speed: the predecessors outside the previous row's band are read as +inf sentinels written into the row
-    # buffers (at lo - 1 and hi + 1 .. the next hi) instead of being range-checked per cell; the local cost is
-    # branch-free (min/max); the diagonal predecessor is the previous cell's "up", carried in a register.
+    # Speed (docs/estimator.md): the predecessors outside the previous row's band are read as +inf sentinels
+    # written into the row buffers (at lo - 1 and hi + 1 .. the next hi) instead of being range-checked per
+    # cell; the local cost is branch-free (min/max) and computed in the recursion's own loop (one loop per row
+    # and lane: with rows of 5-12 cells the loop's set-up, not the cells, was half the time); the squared cost
+    # has a loop of its own (no select per cell); the column position runs as a float counter; j and every
+    # buffer index are unsigned (numba then skips the negative-index wraparound on every access); the diagonal
+    # predecessor is the previous cell's "up", carried in a register.
     lo = 0
     plo = 0
     phi = -1
@@ -290,37 +292,51 @@ def banded_open_end_lanes(cs, rs, l1, s_y, t_y, n_lanes, n_matched, band, end_lo
         centre = band_centre(i, l1, slope)
         row_min = inf
         for q in range(n_lanes):
-            # the row's local costs first (independent cells: the loop vectorises), then the recursion, whose
-            # loop carries only the serial chain; j as an unsigned index (numba then skips the negative-index
-            # wraparound on every access)
-            for jj in range(lo, hi + 1):
-                j = nb.uint64(jj)
-                cell[j] = local_cost(xi, seg[0, q, j], seg[1, q, j], sq, warp_penalty, jj + shift, centre)
+            jf = lo + shift
             if i == 0:
                 # row 0: D[0, j] = c(0, j) + D[0, j - 1], D[0, -1] = 0
                 left = 0.0
                 for jj in range(lo, hi + 1):
                     j = nb.uint64(jj)
-                    left = cell[j] + left
+                    left = local_cost(xi, seg[0, q, j], seg[1, q, j], sq, warp_penalty, jf, centre) + left
+                    jf += 1.0
                     rows[p, q, j] = left
                     plen[p, q, j] = jj - lo + 1
             else:
                 left = inf
                 left_len = 0
-                diag = rows[r, q, lo - 1] if lo > 0 else inf
-                diag_len = plen[r, q, lo - 1] if lo > 0 else 0
-                for jj in range(lo, hi + 1):
-                    j = nb.uint64(jj)
-                    up = rows[r, q, j]
-                    up_len = plen[r, q, j]
-                    left, left_len = cell_step(cell[j], left, left_len, up, up_len, diag, diag_len)
-                    rows[p, q, j] = left
-                    plen[p, q, j] = left_len
-                    diag = up
-                    diag_len = up_len
+                diag = inf
+                diag_len = 0
+                if lo > 0:
+                    diag = rows[r, q, nb.uint64(lo - 1)]
+                    diag_len = plen[r, q, nb.uint64(lo - 1)]
+                if sq:
+                    for jj in range(lo, hi + 1):
+                        j = nb.uint64(jj)
+                        c = local_cost(xi, seg[0, q, j], seg[1, q, j], True, warp_penalty, jf, centre)
+                        jf += 1.0
+                        up = rows[r, q, j]
+                        up_len = plen[r, q, j]
+                        left, left_len = cell_step(c, left, left_len, up, up_len, diag, diag_len)
+                        rows[p, q, j] = left
+                        plen[p, q, j] = left_len
+                        diag = up
+                        diag_len = up_len
+                else:  # the same loop with the point or segment cost (the select on `sq` constant-folded)
+                    for jj in range(lo, hi + 1):
+                        j = nb.uint64(jj)
+                        c = local_cost(xi, seg[0, q, j], seg[1, q, j], False, warp_penalty, jf, centre)
+                        jf += 1.0
+                        up = rows[r, q, j]
+                        up_len = plen[r, q, j]
+                        left, left_len = cell_step(c, left, left_len, up, up_len, diag, diag_len)
+                        rows[p, q, j] = left
+                        plen[p, q, j] = left_len
+                        diag = up
+                        diag_len = up_len
             if bounded:
-                for j in range(lo, hi + 1):
-                    row_min = min(row_min, rows[p, q, j])
+                for jj in range(lo, hi + 1):
+                    row_min = min(row_min, rows[p, q, nb.uint64(jj)])
         if bounded and row_min / denom >= abandon_at:
             return NO_MATCH
         plo = lo
@@ -330,11 +346,13 @@ def banded_open_end_lanes(cs, rs, l1, s_y, t_y, n_lanes, n_matched, band, end_lo
             # sentinels: the next row reads this row at nlo - 1 .. nhi; what lies outside [lo, hi] must be +inf
             for q in range(n_lanes):
                 if nlo >= 1 and nlo - 1 < lo:
-                    rows[p, q, nlo - 1] = inf
-                    plen[p, q, nlo - 1] = 0
-                for j in range(hi + 1, nhi + 1):
-                    rows[p, q, j] = inf
-                    plen[p, q, j] = 0
+                    rows[p, q, nb.uint64(nlo - 1)] = inf
+                    plen[p, q, nb.uint64(nlo - 1)] = 0
+                jj = hi + 1
+                while jj <= nhi:  # 0-2 cells: a while loop, which LLVM does not vectorise
+                    rows[p, q, nb.uint64(jj)] = inf
+                    plen[p, q, nb.uint64(jj)] = 0
+                    jj += 1
             lo = nlo
             hi = nhi
     p = (n_rows - 1) & 1
@@ -365,4 +383,4 @@ def banded_open_end(cs, rs, l1, s_y, t_y, n_matched, band, end_lo, end_hi):
 def make_work_nb(n_lanes, m_cols):
     """:func:`make_work` inside compiled code."""
     return Work(np.empty((2, n_lanes, m_cols)), np.empty((2, n_lanes, m_cols), dtype=np.int64),
-                np.empty((2, n_lanes, m_cols)), np.empty((n_lanes, 4)), np.empty(m_cols))
+                np.empty((2, n_lanes, m_cols)), np.empty((n_lanes, 4)))

@@ -113,16 +113,16 @@ def _clip(v, lo, hi):
 
 
 @nb.njit(cache=True, nogil=True)
-def grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, rows, plen, seg, res, cell, out):
+def grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, rows, plen, seg, res, out):
     """Exhaustive search over the (s_y, s_x, t_y) grid; writes the best match into ``out`` (:class:`Match`).
-    ``spec``: a :func:`pack_spec` array; ``rows, plen, seg, res, cell``: the arrays of a
+    ``spec``: a :func:`pack_spec` array; ``rows, plen, seg, res``: the arrays of a
     :class:`obstacle_phase.phase.dtw.Work` (one lane or more)."""
     sp = unpack_spec(spec)
     sy_min, sy_max, sy_step, nm_step = sp.sy_min, sp.sy_max, sp.sy_grid_step, sp.sx_grid_step_samples
     ty_points = sp.ty_grid_points if sp.ty_search else 1
     ty_range = sp.ty_range_deg
     band = sp.band
-    work = Work(rows, plen, seg, res, cell)
+    work = Work(rows, plen, seg, res)
     one_sy = np.empty(1)
     one_ty = np.empty(1)
     n_sy = int(np.floor((sy_max - sy_min) / sy_step + 1e-9)) + 1
@@ -203,7 +203,7 @@ def _tie_continue(cs, rs, l1, m, sy, t_y, nm, c, e, raw, fr, sp, end_lo, end_hi,
 @nb.njit(cache=True, nogil=True)
 def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_points, sy_scan_points,
                      sy_scan_count, sy_scan_offset, sy_step, sy_min_step, end_lo, end_hi, spec, rows, plen, seg,
-                     lane_out, cell, out):
+                     lane_out, out):
     """Coarse-to-fine search for the best (s_y, s_x, t_y); writes the best match into ``out`` (see module).
 
     1. Start from ``(sy0, nm0)``, the previous update's s_y and its window predicted forward at constant
@@ -214,14 +214,14 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
        ``sy_min_step``; every candidate is evaluated with the window tied to its own match
        (:func:`_eval_tied`), so s_x is optimised along with it.
 
-    ``spec``: a :func:`pack_spec` array; ``rows, plen, seg, lane_out, cell``: the arrays of a
+    ``spec``: a :func:`pack_spec` array; ``rows, plen, seg, lane_out``: the arrays of a
     :class:`obstacle_phase.phase.dtw.Work` of 4 lanes; the best match goes into ``out`` (:class:`Match`).
     """
     sp = unpack_spec(spec)
     sy_min, sy_max, sx_probe = sp.sy_min, sp.sy_max, sp.sx_probe_samples
     ty_search, ty_range, max_evals = sp.ty_search, sp.ty_range_deg, sp.max_evaluations
     band = sp.band
-    work = Work(rows, plen, seg, lane_out, cell)
+    work = Work(rows, plen, seg, lane_out)
     res = np.empty(5)
     one_sy = np.empty(1)
     one_ty = np.empty(1)
