@@ -3,7 +3,7 @@
 Streams the default test trials (``obstacle_phase.pipeline.default_data()``, 150 Hz) through
 :class:`obstacle_phase.phase.PhaseEstimator` under several configurations that between them run every kernel
 and every code path of the search (heuristic and grid search; segment, abs and squared local costs; path, sum
-and no normalisation; clean and 1 deg noise streams), and writes one line per update with every
+and no normalisation; clean and 1 deg noise streams; a small swing buffer, thinned when full), and writes one line per update with every
 :class:`~obstacle_phase.phase.Estimate` field (floats as ``float.hex``, so equal lines mean equal bits).
 
 Run it once on each tree (a fresh ``NUMBA_CACHE_DIR`` each, so that numba compiles the tree's own code) and
@@ -13,7 +13,8 @@ compare the files::
     NUMBA_CACHE_DIR=$(mktemp -d) PYTHONPATH=<new tree>/src python benchmarks/phase_estimates_digest.py new.txt
     cmp old.txt new.txt
 
-The last line printed is ``phase_estimates updates=<k> sha256=<digest>``.
+The last line printed is ``phase_estimates updates=<k> sha256=<digest>``. ``--method tracker`` does the same for
+:class:`obstacle_phase.phase.tracker.ProgressTracker` (the configurations that concern it: not the DTW settings).
 """
 
 from __future__ import annotations
@@ -34,23 +35,27 @@ def _field(v) -> str:
 
 
 def configurations():
-    """(name, PhaseConfig keyword arguments, noise sigma deg, number of trials (None: all))."""
+    """(name, PhaseConfig keyword arguments, noise sigma deg, number of trials (None: all), tracker too)."""
     return [
-        ("default", {}, 0.0, None),
-        ("default-noise1", {}, 1.0, None),
-        ("abs-cost", {"local_cost": "abs"}, 0.0, None),
-        ("squared-sum", {"local_cost": "squared", "normalisation": "sum"}, 0.0, None),
-        ("segment-none", {"normalisation": "none"}, 1.0, 6),
-        ("grid", {"search": "grid", "sy_grid_step": 0.05, "sx_grid_step_samples": 4.0}, 0.0, 2),
+        ("default", {}, 0.0, None, True),
+        ("default-noise1", {}, 1.0, None, True),
+        ("abs-cost", {"local_cost": "abs"}, 0.0, None, False),
+        ("squared-sum", {"local_cost": "squared", "normalisation": "sum"}, 0.0, None, False),
+        ("segment-none", {"normalisation": "none"}, 1.0, 6, False),
+        ("grid", {"search": "grid", "sy_grid_step": 0.05, "sx_grid_step_samples": 4.0}, 0.0, 2, False),
+        # a swing buffer of 64 samples: thinned several times per swing (the default's 2048 never fills here)
+        ("small-buffer", {"max_swing_samples": 64}, 1.0, 4, True),
     ]
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("out", help="text file: one line per update with every Estimate field")
+    ap.add_argument("--method", choices=("paper", "tracker"), default="paper")
     args = ap.parse_args(argv)
 
     from obstacle_phase.phase import PhaseConfig, PhaseEstimator
+    from obstacle_phase.phase.tracker import ProgressTracker
     from obstacle_phase.pipeline import default_data
     from obstacle_phase.segmentation import swing_stream
 
@@ -66,12 +71,15 @@ def main(argv=None) -> int:
     h = hashlib.sha256()
     k = 0
     with open(args.out, "w") as f:
-        for name, kw, sigma, n_trials in configurations():
+        for name, kw, sigma, n_trials, tracker_too in configurations():
+            if args.method == "tracker" and not tracker_too:
+                continue  # DTW settings: they do not concern the tracker
             cfg = PhaseConfig(**kw)
             rng = np.random.default_rng(20261216)
             for tid, rt, rk, t, y in trials[:n_trials]:
                 yy = y + rng.normal(0.0, sigma, y.size) if sigma > 0 else y
-                est = PhaseEstimator(reference_thigh_deg=rt, reference_knee_deg=rk, config=cfg)
+                make = PhaseEstimator if args.method == "paper" else ProgressTracker
+                est = make(reference_thigh_deg=rt, reference_knee_deg=rk, config=cfg)
                 for a, b in zip(t, yy):
                     e = est.update(float(a), float(b))
                     line = f"{name} {tid} {float(a).hex()} " + " ".join(

@@ -105,7 +105,7 @@ from obstacle_phase.phase.extension import (
 )
 from obstacle_phase.phase.onset import NEW_MIN, ONSET, OnsetDetector
 from obstacle_phase.phase.search import OUT_LEN, SearchSpec, grid_search, heuristic_search, pack_spec
-from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate
+from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate, SwingBuffer
 
 _NORM_CODES = {"path": NORM_PATH, "sum": NORM_SUM, "none": NORM_NONE}
 _COST_CODES = {"abs": COST_ABS, "squared": COST_SQUARED, "segment": COST_SEGMENT}
@@ -260,9 +260,7 @@ class PhaseEstimator:
         self._cs = np.empty(l1 + n)
         self._work = make_work(4, l1 + m)  # the DTW kernel's buffers (4 lanes: the compass directions)
         self._out = np.zeros(OUT_LEN)
-        cap = int(c.max_swing_samples)
-        self._t_buf = np.empty(cap)
-        self._v_buf = np.empty(cap)
+        self._buf = SwingBuffer(int(c.max_swing_samples))
         # scalar arguments with fixed types (so numba never recompiles on a new type)
         self._cost_mode = int(_COST_CODES[c.local_cost])
         self._norm = int(_NORM_CODES[c.normalisation])
@@ -300,7 +298,7 @@ class PhaseEstimator:
     # ------------------------------------------------------------------ state
     def reset(self) -> None:
         """Forget the current swing: the next samples are searched for a new onset."""
-        self._k = 0
+        self._buf.clear()
         self._onset.reset()
         self._gate.reset()
         self._in_swing = False
@@ -341,7 +339,7 @@ class PhaseEstimator:
         if t - self._last_t > self._max_gap and self._last_t > -math.inf:
             # a gap this long cannot be inside one crossing swing: start looking for a new onset
             self._in_swing = False
-            self._k = 0
+            self._buf.clear()
             self._onset.rearm()
         self._last_t = t
         try:
@@ -357,17 +355,6 @@ class PhaseEstimator:
     def _reject(self, reason: str) -> Estimate:
         return self._last._replace(valid=False, reason=reason)
 
-    def _append(self, t: float, v: float) -> None:
-        k = self._k
-        if k == self._t_buf.size:  # full: keep every other sample (CS is resampled by time anyway)
-            half = (k + 1) // 2
-            self._t_buf[:half] = self._t_buf[0:k:2]
-            self._v_buf[:half] = self._v_buf[0:k:2]
-            k = half
-        self._t_buf[k] = t
-        self._v_buf[k] = v
-        self._k = k + 1
-
     def noise_sigma_deg(self) -> float:
         """Thigh noise level (deg) estimated from the samples before onset (0 until three samples)."""
         return self._onset.noise_sigma_deg()
@@ -376,11 +363,9 @@ class PhaseEstimator:
         code = self._onset.step(t, v)
         if code == NEW_MIN:
             # a new running minimum: the swing, if it starts, starts here
-            self._t_buf[0] = t
-            self._v_buf[0] = v
-            self._k = 1
+            self._buf.start(t, v)
         else:
-            self._append(t, v)
+            self._buf.append(t, v)
             if code == ONSET:
                 self._in_swing = True
                 self._swing_index += 1
@@ -393,20 +378,21 @@ class PhaseEstimator:
         c = self.config
         # a false onset (noise at a flat bottom, or while the thigh is still falling): the recent samples'
         # mean falls below the swing's start by more than the noise allows, early in the swing
-        k = self._k
+        buf = self._buf
+        k = buf.k
         q = min(k, self._recent_q)
-        vb = self._v_buf
+        vb = buf.v
         acc = v
         for i in range(k - q, k):  # a handful of samples: a loop beats a NumPy slice + sum here
             acc += vb[i]
         recent = acc / (q + 1)
         drop = max(c.restart_drop_deg, self._onset.noise_sigma_deg())
-        if recent < self._v_buf[0] - drop and self._progress < c.restart_max_progress:
+        if recent < vb[0] - drop and self._progress < c.restart_max_progress:
             # the thigh fell well below the swing's start early on: that onset was false, restart the search
             self._in_swing = False
             self._onset.rearm()
             return self._pre_onset(t, v)
-        self._append(t, v)
+        buf.append(t, v)
         return self._match(t)
 
     def _match(self, t: float) -> Estimate:
@@ -419,19 +405,21 @@ class PhaseEstimator:
             case = LONG
         self._case = case
         amp, dk, ncyc, dc = self._ext_args
-        prepare_cs(self._t_buf, self._v_buf, self._k, n, l1, case, amp, dk, ncyc, dc, self._cs)
-        if self._align_n < c.align_samples and self._k > self._align_n:
+        buf = self._buf
+        k = buf.k
+        prepare_cs(buf.t, buf.v, k, n, l1, case, amp, dk, ncyc, dc, self._cs)
+        if self._align_n < c.align_samples and k > self._align_n:
             # the start value for the t_y alignment: mean of the align_samples raw samples right after the
             # swing's first one. The first sample is the running minimum, so with noise it is biased low by
             # the minimum search (about 2 sigma at 1 deg noise, which shifted the whole transform); the next
             # ones are not selected. Fixed once they have arrived, so the buffer's thinning cannot move it.
-            if self._k == 1 or not c.align_skip_first:
-                a = min(int(c.align_samples), self._k)
-                self._align_v = float(np.mean(self._v_buf[:a]))
+            if k == 1 or not c.align_skip_first:
+                a = min(int(c.align_samples), k)
+                self._align_v = float(np.mean(buf.v[:a]))
                 self._align_n = a
             else:
-                a = min(int(c.align_samples), self._k - 1)
-                self._align_v = float(np.mean(self._v_buf[1:1 + a]))
+                a = min(int(c.align_samples), k - 1)
+                self._align_v = float(np.mean(buf.v[1:1 + a]))
                 self._align_n = a
             cs_start = self._align_v
             if c.ty_shrink_deg > 0:
@@ -446,7 +434,7 @@ class PhaseEstimator:
         cs_start = self._cs_start
         rs = self._rs_ext[case]
         rs_start = self._rs_start
-        elapsed = t - float(self._t_buf[0])
+        elapsed = t - float(buf.t[0])
         first = updates == 0 or self._prev_elapsed <= 0.0
         if first:
             nm0 = 1.0

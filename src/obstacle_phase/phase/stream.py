@@ -1,4 +1,5 @@
-"""Streamed samples: the one sample validation every progress method shares, and :func:`run_stream`.
+"""Streamed samples: the one sample validation every progress method shares, the swing's sample buffer, and
+:func:`run_stream`.
 
 :class:`SampleGate` decides, for each ``(t_s, thigh_deg)`` fed to ``update``, whether the sample is used,
 rejected (the estimator holds its last good estimate and reports why) or starts a new stream (the estimator
@@ -116,6 +117,44 @@ class SampleGate:
         self._cand_t = math.nan
         self._cand_n = 0
         self._held = 0
+
+
+class SwingBuffer:
+    """The raw samples of the current swing (times s, angles deg) in two preallocated arrays, shared by the paper's
+    estimator and the tracker. ``t[:k]``, ``v[:k]`` hold the samples since the swing's first one (``start``);
+    when full, ``append`` keeps every other sample first (the time span is kept, the density halves: CS is
+    resampled by time, so a long swing costs a fixed memory and never an allocation).
+    """
+
+    __slots__ = ("k", "t", "v")
+
+    def __init__(self, capacity: int):
+        #: sample times, s
+        self.t = np.empty(int(capacity))
+        #: thigh angles, deg
+        self.v = np.empty(int(capacity))
+        #: number of samples held
+        self.k = 0
+
+    def clear(self) -> None:
+        self.k = 0
+
+    def start(self, t: float, v: float) -> None:
+        """The swing (if one starts) starts at this sample: it becomes the only one held."""
+        self.t[0] = t
+        self.v[0] = v
+        self.k = 1
+
+    def append(self, t: float, v: float) -> None:
+        k = self.k
+        if k == self.t.size:  # full: keep every other sample (CS is resampled by time anyway)
+            half = (k + 1) // 2
+            self.t[:half] = self.t[0:k:2]
+            self.v[:half] = self.v[0:k:2]
+            k = half
+        self.t[k] = t
+        self.v[k] = v
+        self.k = k + 1
 
 
 def run_stream(estimator, t_s, thigh_deg, reset: bool = True) -> dict[str, np.ndarray]:

@@ -56,7 +56,7 @@ import numpy as np
 from obstacle_phase.phase.config import PhaseConfig
 from obstacle_phase.phase.estimator import Estimate, _as_reference, check_reference_range
 from obstacle_phase.phase.onset import NEW_MIN, OnsetDetector
-from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate
+from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate, SwingBuffer
 
 __all__ = ["ProgressTracker"]
 
@@ -255,9 +255,7 @@ class ProgressTracker:
         self._v0 = 0.0
         self._onset = OnsetDetector.from_config(c)
         self._gate = SampleGate.from_config(c)
-        cap = int(c.max_swing_samples)
-        self._t_buf = np.empty(cap)
-        self._v_buf = np.empty(cap)
+        self._buf = SwingBuffer(int(c.max_swing_samples))
         self._recent_q = int(c.restart_mean_samples) - 1
         self._max_gap = float(c.max_gap_s)
         self.reset()
@@ -271,7 +269,7 @@ class ProgressTracker:
         self._in_swing = False
         self._last_t = -math.inf
         self._swing_index = -1
-        self._k = 0
+        self._buf.clear()
         self._progress = 0.0
         self._last = self._idle()
 
@@ -300,7 +298,7 @@ class ProgressTracker:
             if self._last_t > -math.inf and t - self._last_t > self._max_gap:
                 self._in_swing = False
                 self._onset.rearm()
-                self._k = 0
+                self._buf.clear()
             prev_t = self._last_t
             self._last_t = t
             est = self._in_swing_update(t, v, prev_t) if self._in_swing else self._pre_onset(t, v, prev_t)
@@ -309,24 +307,11 @@ class ProgressTracker:
         self._last = est
         return est
 
-    def _append(self, t: float, v: float) -> None:
-        k = self._k
-        if k == self._t_buf.size:
-            half = (k + 1) // 2
-            self._t_buf[:half] = self._t_buf[0:k:2]
-            self._v_buf[:half] = self._v_buf[0:k:2]
-            k = half
-        self._t_buf[k] = t
-        self._v_buf[k] = v
-        self._k = k + 1
-
     def _to_reservoir(self, t: float, v: float) -> None:
         """A new minimum: the swing, if it starts, starts here; every hypothesis back in the reservoir."""
         self._bel[:] = 0.0
         self._res[0] = 1.0
-        self._t_buf[0] = t
-        self._v_buf[0] = v
-        self._k = 1
+        self._buf.start(t, v)
         self._v0 = self._onset.level_deg + self._v0_shift * self._onset.noise_sigma_deg()
 
     def _filter(self, dt: float, v: float) -> bool:
@@ -345,10 +330,10 @@ class ProgressTracker:
 
     def _pre_onset(self, t: float, v: float, prev_t: float) -> Estimate:
         code = self._onset.step(t, v)
-        if code == NEW_MIN or self._k == 0:
+        if code == NEW_MIN or self._buf.k == 0:
             self._to_reservoir(t, v)
             return self._idle()
-        self._append(t, v)
+        self._buf.append(t, v)
         if not self._filter(t - prev_t, v):
             self._to_reservoir(t, v)
             return self._idle()
@@ -361,16 +346,16 @@ class ProgressTracker:
 
     def _in_swing_update(self, t: float, v: float, prev_t: float) -> Estimate:
         c = self.config
-        k = self._k
+        k = self._buf.k
         q = min(k, self._recent_q)
-        recent = (v + float(np.sum(self._v_buf[k - q:k]))) / (q + 1)
+        recent = (v + float(np.sum(self._buf.v[k - q:k]))) / (q + 1)
         drop = max(c.restart_drop_deg, self._onset.noise_sigma_deg())
         if recent < self._v0 - drop and self._progress < c.restart_max_progress:
             self._in_swing = False  # a false onset: look for the swing again
             self._onset.rearm()
-            self._k = 0
+            self._buf.clear()
             return self._pre_onset(t, v, prev_t)
-        self._append(t, v)
+        self._buf.append(t, v)
         if not self._filter(t - prev_t, v):
             return self._last._replace(valid=True, reason="")
         return self._output()
