@@ -106,12 +106,12 @@ def test_a_bad_reference_raises_one_line_naming_the_argument(bad_ref):
 
 
 def test_buffers_are_allocated_once_not_per_update(est):
-    bufs = [est._buf.t, est._buf.v, est._cs, *est._work, est._out]
+    bufs = [est._buf.t, est._buf.v, est._cs, *est._work, est._scratch, est._out]
     ids = [id(b) for b in bufs]
     t, y, _ = P.stream(PROF)
     run_stream(est, t, y)
     run_stream(est, t, y)
-    assert [id(b) for b in (est._buf.t, est._buf.v, est._cs, *est._work, est._out)] == ids
+    assert [id(b) for b in (est._buf.t, est._buf.v, est._cs, *est._work, est._scratch, est._out)] == ids
 
 
 def test_a_long_swing_keeps_working_when_the_sample_buffer_fills():

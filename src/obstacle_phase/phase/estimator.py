@@ -104,7 +104,14 @@ from obstacle_phase.phase.extension import (
     write_sin_extension,
 )
 from obstacle_phase.phase.onset import NEW_MIN, ONSET, OnsetDetector
-from obstacle_phase.phase.search import OUT_LEN, SearchSpec, grid_search, heuristic_search, pack_spec
+from obstacle_phase.phase.search import (
+    OUT_LEN,
+    SearchSpec,
+    grid_search,
+    heuristic_search,
+    make_scratch,
+    pack_spec,
+)
 from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate, SwingBuffer
 
 _NORM_CODES = {"path": NORM_PATH, "sum": NORM_SUM, "none": NORM_NONE}
@@ -260,6 +267,7 @@ class PhaseEstimator:
         self._cs = np.empty(l1 + n)
         self._work = make_work(4, l1 + m)  # the DTW kernel's buffers (4 lanes: the compass directions)
         self._out = np.zeros(OUT_LEN)
+        self._scratch = make_scratch()
         self._buf = SwingBuffer(int(c.max_swing_samples))
         # scalar arguments with fixed types (so numba never recompiles on a new type)
         self._cost_mode = int(_COST_CODES[c.local_cost])
@@ -454,7 +462,8 @@ class PhaseEstimator:
             end_hi = min(l1 + m - 1, e_pred + self._long_window)
         out = self._out
         if self._grid:
-            self._grid_search(self._cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, self._spec, *self._work, out)
+            self._grid_search(self._cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, self._spec, *self._work,
+                              self._scratch, out)
         else:
             first_updates = updates < self._short_first
             # a coarse window scan on the first updates, and again whenever the last match was poor (the
@@ -469,7 +478,7 @@ class PhaseEstimator:
                                    # once)
                                    scan_points if rescan else self._scan_per_update,
                                    updates * self._scan_per_update, sy_step, sy_min_step, end_lo, end_hi,
-                                   self._spec, *self._work, out)
+                                   self._spec, *self._work, self._scratch, out)
         self._updates += 1
         # the search's Match fields, by name (one conversion instead of a NumPy scalar per field)
         cost, end, s_y, t_y, n_matched, evaluations, _raw, dty, frac = out.tolist()

@@ -56,6 +56,15 @@ class Match(NamedTuple):
 OUT_LEN = len(Match._fields)
 
 
+def make_scratch() -> np.ndarray:
+    """The searches' small work arrays (a tied evaluation's result, the one-lane and the compass lanes'
+    transforms and results) in one preallocated (11, 5) array, so that an update allocates nothing (eight
+    small allocations cost ~1.2 us per update, measured: docs/estimator.md). Rows: the compass lanes' results
+    (0-3, as ``Work.res``), their s_y, t_y, t_y offsets and directions (4-7, directions as floats), a tied
+    evaluation's result (8), the one-lane transform s_y, t_y (9, 10; column 0)."""
+    return np.zeros((11, 5))
+
+
 class SearchSpec(NamedTuple):
     """The constant settings of a search (one estimator's), see :class:`obstacle_phase.phase.PhaseConfig`."""
 
@@ -113,18 +122,18 @@ def _clip(v, lo, hi):
 
 
 @nb.njit(cache=True, nogil=True)
-def grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, rows, plen, seg, res, out):
+def grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, rows, plen, seg, res, scratch, out):
     """Exhaustive search over the (s_y, s_x, t_y) grid; writes the best match into ``out`` (:class:`Match`).
     ``spec``: a :func:`pack_spec` array; ``rows, plen, seg, res``: the arrays of a
-    :class:`obstacle_phase.phase.dtw.Work` (one lane or more)."""
+    :class:`obstacle_phase.phase.dtw.Work` (one lane or more); ``scratch``: :func:`make_scratch`'s array."""
     sp = unpack_spec(spec)
     sy_min, sy_max, sy_step, nm_step = sp.sy_min, sp.sy_max, sp.sy_grid_step, sp.sx_grid_step_samples
     ty_points = sp.ty_grid_points if sp.ty_search else 1
     ty_range = sp.ty_range_deg
     band = sp.band
     work = Work(rows, plen, seg, res)
-    one_sy = np.empty(1)
-    one_ty = np.empty(1)
+    one_sy = scratch[9]
+    one_ty = scratch[10]
     n_sy = int(np.floor((sy_max - sy_min) / sy_step + 1e-9)) + 1
     n_nm = int(np.floor((m - 1.0) / nm_step + 1e-9)) + 1
     best = np.inf
@@ -203,7 +212,7 @@ def _tie_continue(cs, rs, l1, m, sy, t_y, nm, c, e, raw, fr, sp, end_lo, end_hi,
 @nb.njit(cache=True, nogil=True)
 def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_points, sy_scan_points,
                      sy_scan_count, sy_scan_offset, sy_step, sy_min_step, end_lo, end_hi, spec, rows, plen, seg,
-                     lane_out, out):
+                     lane_out, scratch, out):
     """Coarse-to-fine search for the best (s_y, s_x, t_y); writes the best match into ``out`` (see module).
 
     1. Start from ``(sy0, nm0)``, the previous update's s_y and its window predicted forward at constant
@@ -215,16 +224,18 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
        (:func:`_eval_tied`), so s_x is optimised along with it.
 
     ``spec``: a :func:`pack_spec` array; ``rows, plen, seg, lane_out``: the arrays of a
-    :class:`obstacle_phase.phase.dtw.Work` of 4 lanes; the best match goes into ``out`` (:class:`Match`).
+    :class:`obstacle_phase.phase.dtw.Work` of 4 lanes; ``scratch``: :func:`make_scratch`'s array; the best
+    match goes into ``out`` (:class:`Match`).
     """
     sp = unpack_spec(spec)
     sy_min, sy_max, sx_probe = sp.sy_min, sp.sy_max, sp.sx_probe_samples
     ty_search, ty_range, max_evals = sp.ty_search, sp.ty_range_deg, sp.max_evaluations
     band = sp.band
     work = Work(rows, plen, seg, lane_out)
-    res = np.empty(5)
-    one_sy = np.empty(1)
-    one_ty = np.empty(1)
+    # the work arrays: rows of ``scratch`` (:func:`make_scratch`)
+    res = scratch[8]
+    one_sy = scratch[9]
+    one_ty = scratch[10]
     evals = 0
     sy = _clip(sy0, sy_min, sy_max)
     nm = _clip(nm0, 1.0, float(m))
@@ -294,11 +305,11 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
     # (:func:`banded_open_end_lanes`, bit-identical to one pass each); they are then taken in the same order as
     # one after another would, so the result is exactly that of the sequential search. ``evals`` counts what
     # the sequential search would have run (it bounds the loop), ``spent`` every pass computed.
-    lane_sy = np.empty(4)
-    lane_ty = np.empty(4)
-    lane_dty = np.empty(4)
-    lane_dir = np.empty(4, dtype=np.int64)
-    lane_res = np.empty((4, 4))  # the lanes' results, copied out (the tie passes reuse lane 0's buffers)
+    lane_sy = scratch[4]
+    lane_ty = scratch[5]
+    lane_dty = scratch[6]
+    lane_dir = scratch[7]  # directions 0-3, as floats
+    lane_res = scratch[0:4, 0:4]  # the lanes' results, copied out (the tie passes reuse lane 0's buffers)
     spent = 0
     compass_seq = evals  # passes before the compass (run one by one: they count as they are)
     while evals < max_evals:
@@ -332,7 +343,7 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
             lane_res[:n_lanes] = lane_out[:n_lanes]
             spent += n_lanes
         for q in range(n_lanes):
-            d = lane_dir[q]
+            d = int(lane_dir[q])
             tsy = lane_sy[q]
             tty = lane_dty[q]
             extra = _tie_continue(cs, rs, l1, m, tsy, lane_ty[q], nm, lane_res[q, RES_COST],
