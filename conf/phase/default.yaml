@@ -159,7 +159,7 @@ tracker_rate_min_factor: 0.6
 # see tracker_rate_points
 tracker_rate_max_factor: 1.6
 # log-normal rate prior: sd of log(rate / nominal)
-tracker_rate_prior_sd: 0.2
+tracker_rate_prior_sd: 0.12
 # random walk of progress (share of the swing), per sqrt(second)
 tracker_progress_diffusion_per_sqrt_s: 0.02
 # random walk of log rate, per sqrt(second)
@@ -176,6 +176,8 @@ tracker_amplitude_prior_sd: 0.08
 tracker_model_sd_deg: 1.5
 # ... plus this times the reference's slope (deg/s), s
 tracker_model_slope_s: 0.0
+# ... and its correlation time, s: samples closer than this are not independent evidence against it
+tracker_model_corr_s: 0.03
 # share of uniform likelihood (a surprising sample cannot empty the belief)
 tracker_outlier_share: 0.001
 # onset as a change point: after the last minimum, the swing starts at this rate (per second) ...

@@ -57,6 +57,26 @@ def test_progress_never_decreases_within_a_swing_even_under_noise(trk):
     assert np.all(np.diff(p) >= 0.0)
 
 
+def test_a_false_onset_past_the_early_restart_window_is_dropped_when_the_thigh_falls_below_the_start(trk):
+    # the stream opens on a rise like a swing's start (30 -> 40 deg in 0.2 s: the tracker takes it for an
+    # onset and its progress passes restart_max_progress), then the stance's long descent to the real
+    # minimum at 1.3 s. The descent lies far below the false start, where the reference never goes, so the
+    # tracker must restart and follow the real swing (before the fix it ran on to 0.9 on the motion model and
+    # stayed there: 91 % error)
+    t = np.arange(0.0, 1.3 + PROF.duration_s + 1e-9, 1.0 / 150.0)
+    p = np.clip((t - 1.3) / PROF.duration_s, 0.0, 1.0)
+    y = PROF.thigh_at((t - 1.3) / PROF.duration_s)
+    pre = t < 1.3
+    tp = t[pre]
+    y[pre] = np.where(tp < 0.2, 30.0 + 10.0 * np.sin(0.5 * np.pi * tp / 0.2) ** 2,
+                      40.0 - 52.0 * np.sin(0.5 * np.pi * np.clip((tp - 0.2) / 1.1, 0.0, 1.0)) ** 2)
+    r = run_stream(trk, t, y)
+    assert r["progress"][pre].max() > PhaseConfig().restart_max_progress  # the false onset was taken
+    sw = t >= 1.3
+    err = r["progress"][sw] - p[sw]
+    assert np.max(np.abs(err)) < 0.05, np.max(np.abs(err))
+
+
 def test_noise_is_averaged_better_than_by_the_papers_estimator():
     # sigma 2 deg at 150 Hz on 6 random profiles, exact reference: the tracker's pooled RMSE is below the
     # paper's estimator's (measured 2.2 % vs 6.2 % when written; both under 10 %)

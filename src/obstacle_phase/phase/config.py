@@ -209,7 +209,7 @@ class PhaseConfig:
                                      "1 / expected swing duration", ge=1, le=10000)
     tracker_rate_min_factor: float = param(0.6, doc="see tracker_rate_points", gt=0.0, le=1.0)
     tracker_rate_max_factor: float = param(1.6, doc="see tracker_rate_points", ge=1.0, le=1e3)
-    tracker_rate_prior_sd: float = param(0.2, doc="log-normal rate prior: sd of log(rate / nominal)", gt=0.0,
+    tracker_rate_prior_sd: float = param(0.12, doc="log-normal rate prior: sd of log(rate / nominal)", gt=0.0,
                                          le=1e3)
     tracker_progress_diffusion_per_sqrt_s: float = param(0.02, doc="random walk of progress (share of the "
                                                          "swing), per sqrt(second)", ge=0.0, le=1e3)
@@ -224,6 +224,8 @@ class PhaseConfig:
                                         le=1e3)
     tracker_model_slope_s: float = param(0.0, doc="... plus this times the reference's slope (deg/s), s",
                                          ge=0.0, le=1e3)
+    tracker_model_corr_s: float = param(0.03, doc="... and its correlation time, s: samples closer than this "
+                                        "are not independent evidence against it", ge=0.0, le=1e3)
     tracker_outlier_share: float = param(0.001, doc="share of uniform likelihood (a surprising sample cannot "
                                          "empty the belief)", gt=0.0, lt=1.0)
     tracker_onset_hazard_per_s: float = param(20.0, doc="onset as a change point: after the last minimum, the "

@@ -27,14 +27,20 @@ minimum, the peak), where a single match cannot tell progress, are bridged by a 
   probability that the swing has started exceeds ``tracker_onset_probability`` the rise is confirmed and
   progress is reported from the estimated minimum on (the hypotheses that started earlier already sit at
   their progress). A false onset (the recent samples fall back below v0 by more than the noise allows, while
-  progress is below ``restart_max_progress``) re-arms the detector, as in the paper's estimator.
+  progress is below ``restart_max_progress``) re-arms the detector, as in the paper's estimator; so does a
+  fall below v0 at any later progress where the reference (at the smallest amplitude) lies more than that
+  margin above the start: a swing cannot be under way there (a false onset taken early in the stance's
+  descent otherwise ran on the motion model to the end of the swing).
 - **Prediction** (constant rate): over dt every cell moves by r dt (linear interpolation between cells), with a
   random walk of ``tracker_progress_diffusion_per_sqrt_s`` sqrt(dt) on p and of
   ``tracker_rate_diffusion_per_sqrt_s`` sqrt(dt) on log r (to the neighbouring rate rows).
 - **Measurement** (the reference as the measurement model). The thigh sample v is Gaussian about
   ``v0 + s (h(p) - h(0))``, h the reference thigh (linear between its samples, flat past 1), with variance
-  sigma_noise^2 + sigma_model^2: sigma_noise estimated online from the pre-onset samples, sigma_model =
-  ``tracker_model_sd_deg`` plus ``tracker_model_slope_s`` times the reference's local slope in deg/s. A share
+  sigma_noise^2 + k sigma_model^2: sigma_noise estimated online from the pre-onset samples, sigma_model =
+  ``tracker_model_sd_deg`` plus ``tracker_model_slope_s`` times the reference's local slope in deg/s, and
+  k = max(1, ``tracker_model_corr_s`` / dt): the reference's mismatch is not white (it persists over the
+  swing), so samples closer than ``tracker_model_corr_s`` do not count as independent evidence against it
+  (the belief then does not grow more confident with the rate alone). A share
   ``tracker_outlier_share`` of uniform likelihood keeps a surprising sample from emptying the grid;
   hypotheses whose weight falls below 1e-12 are dropped (no work is spent on them).
 - **Output.** Progress = the ``tracker_quantile`` quantile of the posterior progress given the swing started
@@ -124,12 +130,12 @@ def _leak(bel, res, entry, share):
 
 
 @nb.njit(cache=True, nogil=True)
-def _measure(bel, res, h_rel, var_model, amps, v_rel, var_noise, outlier, out, marg, quantile):
+def _measure(bel, res, h_rel, var_model, amps, v_rel, var_noise, outlier, out, marg, quantile, model_scale):
     """Multiply the belief and the reservoir by the likelihood of a sample ``v_rel = v - v0`` and normalise.
     ``out`` gets (posterior mean cell given the swing started, probability it started); returns False when
     the belief is empty."""
     n_s, n_r, n_p = bel.shape
-    var0 = var_noise + var_model[0]
+    var0 = var_noise + model_scale * var_model[0]
     z0 = v_rel * v_rel / var0
     lik0 = (math.exp(-0.5 * z0) if z0 < 1400.0 else 0.0) / math.sqrt(var0) + outlier
     r0 = res[0] * lik0
@@ -146,7 +152,7 @@ def _measure(bel, res, h_rel, var_model, amps, v_rel, var_noise, outlier, out, m
             if col == 0.0:  # pruned: no exp for a cell without mass
                 continue
             d = v_rel - s * h_rel[j]
-            var = var_noise + var_model[j]
+            var = var_noise + model_scale * var_model[j]
             z = d * d / var
             lik = (math.exp(-0.5 * z) if z < 1400.0 else 0.0) / math.sqrt(var) + outlier
             for ri in range(n_r):
@@ -222,6 +228,9 @@ class ProgressTracker:
         self._p = step * np.arange(n_p)
         h = _interp_ref(rs, self._p)
         self._h_rel = np.ascontiguousarray(h - rs[0])
+        #: the smallest rise above the start the amplitude grid allows at each progress cell, deg
+        self._rise_min = np.minimum(self._h_rel * float(c.tracker_amplitude_min),
+                                    self._h_rel * float(c.tracker_amplitude_max))
         # the reference's local slope in deg/s at the nominal rate (for the timing part of the model error)
         slope = np.gradient(h, self._p) / d
         sd_model = float(c.tracker_model_sd_deg) + float(c.tracker_model_slope_s) * np.abs(slope)
@@ -244,6 +253,7 @@ class ProgressTracker:
         self._q_p_per_s = (float(c.tracker_progress_diffusion_per_sqrt_s) / step) ** 2 / 2.0
         self._mix_per_s = (float(c.tracker_rate_diffusion_per_sqrt_s) / self._log_step) ** 2 / 2.0
         self._outlier = float(c.tracker_outlier_share)
+        self._model_corr_s = float(c.tracker_model_corr_s)
         self._res = np.zeros(1)
         self._out = np.zeros(2)
         self._marg = np.zeros(n_p)
@@ -325,8 +335,9 @@ class ProgressTracker:
             _leak(self._bel, self._res, self._entry, 0.5 * share / (1.0 - 0.5 * share))
         sig = self._onset.noise_sigma_deg()
         var_noise = max(sig * sig, 1e-6)
+        scale = max(1.0, self._model_corr_s / dt) if dt > 0.0 else 1.0
         return _measure(self._bel, self._res, self._h_rel, self._var_model, self._amps, v - self._v0, var_noise,
-                        self._outlier, self._out, self._marg, self._quantile)
+                        self._outlier, self._out, self._marg, self._quantile, scale)
 
     def _pre_onset(self, t: float, v: float, prev_t: float) -> Estimate:
         code = self._onset.step(t, v)
@@ -350,7 +361,10 @@ class ProgressTracker:
         q = min(k, self._recent_q)
         recent = (v + float(np.sum(self._buf.v[k - q:k]))) / (q + 1)
         drop = max(c.restart_drop_deg, self._onset.noise_sigma_deg())
-        if recent < self._v0 - drop and self._progress < c.restart_max_progress:
+        # below the start level: a false onset early in the swing (the paper's rule), or later wherever the
+        # reference at the reported progress lies well above the start (the swing cannot be under way there)
+        if recent < self._v0 - drop and (self._progress < c.restart_max_progress
+                                         or self._rise_min[round(self._progress / self._step)] > drop):
             self._in_swing = False  # a false onset: look for the swing again
             self._onset.rearm()
             self._buf.clear()
