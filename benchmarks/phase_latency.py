@@ -95,8 +95,15 @@ def estimator_factories():
 
     out = {"paper": lambda rt, rk, **kw: PhaseEstimator(reference_thigh_deg=rt, reference_knee_deg=rk,
                                                         config=PhaseConfig(**kw))}
-    make = getattr(phase, "make_estimator", None)
-    if make is not None and "method" in PhaseConfig.__dataclass_fields__:
+    make_any = getattr(phase, "make_estimator", None)
+
+    def make(rt, rk, cfg):  # keyword-only since eaf2af0; positional on older trees (before/after figures)
+        try:
+            return make_any(reference_thigh_deg=rt, reference_knee_deg=rk, config=cfg)
+        except TypeError:
+            return make_any(rt, rk, cfg)
+
+    if make_any is not None and "method" in PhaseConfig.__dataclass_fields__:
         for name in ("tracker",):
             try:
                 make(np.linspace(0, 40, 20), np.linspace(0, 40, 20), PhaseConfig(method=name))
