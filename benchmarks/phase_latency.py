@@ -30,7 +30,8 @@ in-swing wall-clock of the default estimator, and the FAIR tslearn comparison (i
 estimator's p99 in the same configuration on the same trials).
 
 ``--estimators-only`` prints section 1 alone through the public API (so it runs on older trees too: the
-before/after figures). ``--check`` (~10 s, for CI) runs section 3 only and exits 1 when any kernel's ns per cell exceeds
+before/after figures); with ``--min-of N`` also each in-swing update's fastest thread CPU time over N streams.
+``--check`` (~10 s, for CI) runs section 3 only and exits 1 when any kernel's ns per cell exceeds
 ``--check-ratio`` (4) times the minimal kernel's: a ratio measured in one process, so it holds across
 machines; it catches a kernel that does per-cell work it should not (a75296f's reference counting: 11-18x).
 
@@ -497,6 +498,9 @@ def main(argv=None) -> int:
     ap.add_argument("--estimators-only", action="store_true",
                     help="section 1 only (public API only: runs on older trees too, for before/after figures)")
     ap.add_argument("--kernel-samples", type=int, default=9, help="repeats of the kernel timing (median)")
+    ap.add_argument("--min-of", type=int, default=0, metavar="N",
+                    help="with --estimators-only: also each in-swing update's fastest thread CPU time over N "
+                         "streams of every trial (robust to other jobs' bursts on a loaded machine)")
     ap.add_argument("--extra-kernel", action="append", help=argparse.SUPPRESS)  # path.py:function (tests)
     args = ap.parse_args(argv)
 
@@ -538,6 +542,17 @@ def main(argv=None) -> int:
         print(f"tracker in-swing wall p99 {tp99:.1f} us: goal <= {goal_us:.0f} us "
               + ("met" if tp99 <= goal_us else f"NOT met, {tp99 - goal_us:.1f} us over"))
     if args.estimators_only:
+        if args.min_of > 0:
+            for name, make in estimator_factories().items():
+                fastest, swing = [], []
+                for tr in trials:
+                    e = make(tr[1], tr[2])
+                    runs = [stream(e, [tr]) for _ in range(args.min_of)]
+                    fastest.append(np.min([r[1] for r in runs], axis=0))
+                    swing.append(runs[0][2])
+                f = np.concatenate(fastest)[np.concatenate(swing)]
+                print(f"{name}: in-swing thread CPU, fastest of {args.min_of} streams per update: p50 "
+                      f"{pct(f, 50):.1f} us, p99 {pct(f, 99):.1f} us")
         wall = est["paper"][0]
         print(f"phase_latency p50_us={pct(wall, 50):.1f} p99_us={pct(wall, 99):.1f} (estimators only)")
         return 0
