@@ -141,12 +141,51 @@ class SynthConfig:
     #: quintics from the toe-off stance state and to the landing stance state outside (modelling choice)
     ik_start_share_of_swing: float = 0.15
     ik_end_share_of_swing: float = 0.8
+    #: the trailing crossing swing follows real joint curves: thigh and knee over the swing (toe-off to
+    #: landing) are the mean Xu 2025 crossing curves (Huang et al. 2025, arXiv 2504.19149; subjects AB01-AB06,
+    #: both limbs pooled, hip minimum to knee minimum, resampled to shares of the swing) at the knots
+    #: crossing_template_knots (11, step 0.1), per obstacle height crossing_template_heights_mm (linear in
+    #: between); thigh as flexion gained since the swing's start (Xu's hip angle is relative to the pelvis)
+    crossing_template_heights_mm: list[float] = field(default_factory=lambda: [150.0, 225.0, 300.0])
+    crossing_knee_deg_h150: list[float] = field(default_factory=lambda: [
+        18.8, 32.3, 55.4, 80.9, 98.7, 105.8, 100.9, 84.2, 57.8, 27.5, 9.3])
+    crossing_knee_deg_h225: list[float] = field(default_factory=lambda: [
+        18.5, 32.3, 57.5, 86.7, 108.6, 118.1, 112.8, 93.8, 64.9, 31.9, 10.5])
+    crossing_knee_deg_h300: list[float] = field(default_factory=lambda: [
+        17.8, 32.1, 59.4, 91.8, 117.0, 127.1, 119.0, 96.8, 66.2, 32.0, 10.7])
+    crossing_thigh_gain_deg_h150: list[float] = field(default_factory=lambda: [
+        0.0, 3.1, 13.6, 27.6, 40.3, 51.0, 58.2, 59.6, 54.7, 44.7, 34.9])
+    crossing_thigh_gain_deg_h225: list[float] = field(default_factory=lambda: [
+        0.0, 3.7, 15.7, 31.8, 46.3, 58.3, 65.8, 66.2, 59.3, 47.2, 35.0])
+    crossing_thigh_gain_deg_h300: list[float] = field(default_factory=lambda: [
+        0.0, 4.1, 17.7, 35.3, 51.7, 65.3, 72.8, 71.4, 61.8, 47.5, 34.2])
+    #: trial-to-trial variation of the trailing swing (calibrated on the same subjects' between-trial SD
+    #: envelopes, see the generator docstring): relative SD of the knee's and the thigh's excursion from the
+    #: template's end-to-end blend, and SD of a timing shift (share of the swing, peaks move by it)
+    crossing_knee_gain_sd: float = 0.07
+    crossing_thigh_gain_sd: float = 0.13
+    #: the trailing swing's gains also grow with the foot-obstacle distance (sign: Chou & Draganich 1998;
+    #: magnitude: modelling choice, per mm from the middle of the configured distance range); with the
+    #: residual SDs above the trailing gains' total spread is about 0.10 (knee) and 0.15 (thigh)
+    trail_gain_per_distance_per_mm: float = 0.0012
+    crossing_timing_sd_share: float = 0.025
+    #: the template joins the stance states at toe-off and landing by C2 quintics over this share of the
+    #: swing at each end (modelling choice)
+    crossing_blend_share_of_swing: float = 0.05
+    #: the stance states at toe-off and landing differ from the template's ends: each difference fades out
+    #: over this share of the swing from its end (modelling choice)
+    crossing_end_share_of_swing: float = 0.2
+    #: latest share of the template at which a swing may take it up (the toe-off knee flexion decides;
+    #: modelling choice)
+    crossing_toe_off_share_max: float = 0.3
     #: heel rise (terminal stance + pre-swing) as share of the cycle (Perry & Burnfield 2010: 31 -> 62 %)
     heel_rise_share_of_cycle: float = 0.31
     #: foot pitch at toe-off (heel raised about the toe during pre-swing; negative = heel up)
     toe_off_foot_pitch_deg: float = -55.0
     # --- stance
-    stance_knee_min_deg: float = 4.0
+    #: knee flexion of the straight stance leg: the Xu 2025 crossings' knee at heel strike (mean 9.3-10.7 deg
+    #: at 150-300 mm, AB01-AB06; see the generator docstring)
+    stance_knee_min_deg: float = 10.0
     #: loading-response knee flexion after each landing (Perry & Burnfield 2010: about 15-20 deg)
     loading_knee_flexion_deg: float = 15.0
     loading_share_of_cycle: float = 0.35
@@ -195,8 +234,24 @@ class SynthConfig:
                      "lead_heel_past_obstacle_mm", "lead_heel_past_obstacle_sd_mm", "clearance_sd_mm",
                      "trail_min_step_past_lead_mm", "step_width_mm", "epicondyle_lateral_mm",
                      "malleolus_lateral_mm", "level_min_toe_clearance_mm", "keyframe_share_sd",
-                     "loading_knee_flexion_deg", "stance_knee_min_deg"):
+                     "loading_knee_flexion_deg", "stance_knee_min_deg", "crossing_knee_gain_sd",
+                     "crossing_thigh_gain_sd", "crossing_timing_sd_share",
+                     "trail_gain_per_distance_per_mm"):
             nonneg(name)
+        check(0 <= self.crossing_toe_off_share_max <= 0.5, s, "crossing_toe_off_share_max", "in [0, 0.5]",
+              self.crossing_toe_off_share_max)
+        check(0 < self.crossing_end_share_of_swing <= 0.5, s, "crossing_end_share_of_swing", "in (0, 0.5]",
+              self.crossing_end_share_of_swing)
+        check(0 < self.crossing_blend_share_of_swing < 0.5, s, "crossing_blend_share_of_swing", "in (0, 0.5)",
+              self.crossing_blend_share_of_swing)
+        hs = list(self.crossing_template_heights_mm)
+        check(len(hs) == 3 and all(b > a for a, b in pairwise(hs)), s, "crossing_template_heights_mm",
+              "3 strictly increasing heights (one per crossing_*_h150/h225/h300 field)", hs)
+        for joint in ("knee_deg", "thigh_gain_deg"):
+            for tag in ("h150", "h225", "h300"):
+                name = f"crossing_{joint}_{tag}"
+                v = list(getattr(self, name))
+                check(len(v) == 11, s, name, "11 values (shares 0, 0.1, ..., 1 of the swing)", v)
         for name in ("thigh_share_of_leg", "ankle_from_heel_share_of_foot", "swing_share_of_cycle",
                      "double_support_share_of_cycle", "loading_share_of_cycle", "heel_rise_share_of_cycle", "level_knee_peak_share",
                      "level_thigh_peak_share", "trail_knee_peak_share", "trail_thigh_peak_share",

@@ -33,21 +33,28 @@ Model
   capped pelvis height, in which case it lands closer (not below ``lead_heel_past_obstacle_min_mm``). The
   trailing foot leaves ``trail_double_support_share_of_cycle`` after the lead landing and lands a trailing
   stride later (at least ``trail_min_step_past_lead_mm`` past the lead foot); the sound foot closes beside it.
-- Swing: the malleolus follows a planned path: forward, a C2 quintic from the toe-off state (crossing swings
-  have made ``crossing_travel_share_at_mid_swing`` of their travel by mid-swing: the foot is brought ahead of
-  the body, hip-led, before it passes the obstacle); up, C2 quintics through one height peak, reached when
-  the foot's middle is over the obstacle (level steps: at the knee-peak share). The ankle joint follows its
-  sagittal profile: push-off plantarflexion at toe-off (the stance state), dorsiflexion to
+- Trailing swing (the one the method estimates): thigh and knee follow real crossing curves in joint space
+  (``crossing_*_deg_h150/h225/h300``: the mean Xu 2025 curves, below), from the toe-off stance state to the
+  landing stance state, each end's difference from the template fading out over
+  ``crossing_end_share_of_swing`` and C2 quintics joining the stance states over
+  ``crossing_blend_share_of_swing``; per trial the knee's and the thigh's excursions are scaled by drawn gains
+  (``crossing_*_gain_sd``, plus ``trail_gain_per_distance_per_mm`` times the foot-obstacle distance) and the
+  time is warped by a drawn shift (``crossing_timing_sd_share``). The foot follows by forward kinematics: its
+  toe clearance is measured, not imposed (see Known limits).
+- Lead (and level) swings: the malleolus follows a planned path: forward, a C2 quintic from the toe-off state
+  (crossing swings have made ``crossing_travel_share_at_mid_swing`` of their travel by mid-swing: the foot is
+  brought ahead of the body, hip-led, before it passes the obstacle); up, C2 quintics through one height
+  peak, reached when the foot's middle is over the obstacle (level steps: at the knee-peak share). The ankle
+  joint follows its sagittal profile: push-off plantarflexion at toe-off (the stance state), dorsiflexion to
   ``crossing_ankle_deg`` (level: ``swing_ankle_deg``, neutral) by ``dorsiflexed_by_share`` of the swing, held
-  to the thigh-flexion-peak share, then to the flat landing. Hip (thigh) and knee are the inverse kinematics
-  of the path from the pelvis over the middle of the swing, with C2 joint-space quintics from the toe-off
-  stance state and to the landing stance state at its ends (``ik_start/end_share_of_swing``), so every joint
-  curve is continuous with stance and the foot lands exactly where placed, flat. The one unknown, the
-  malleolus peak height, is solved by bisection so that the toe tip, computed by forward kinematics with the
-  foot's pitch (shank angle + ankle angle), clears the obstacle by the trial's drawn clearance (level steps:
-  the level-walking minimum toe clearance over mid-swing). Hip and knee flexion are therefore what the foot's
-  path needs, not assumed; the dorsiflexed ankle lifts the toe, so the clearance is met with less flexion and
-  a lower malleolus than with a rigid foot.
+  to the thigh-flexion-peak share, then to the flat landing (the trailing swing's ankle too). Hip (thigh) and
+  knee are the inverse kinematics of the path from the pelvis over the middle of the swing, with C2
+  joint-space quintics from the toe-off stance state and to the landing stance state at its ends
+  (``ik_start/end_share_of_swing``), so every joint curve is continuous with stance and the foot lands
+  exactly where placed, flat. The one unknown, the malleolus peak height, is solved by bisection so that the
+  toe tip, computed by forward kinematics with the foot's pitch (shank angle + ankle angle), clears the
+  obstacle by the trial's drawn clearance (level steps: the level-walking minimum toe clearance over
+  mid-swing).
 - Timing: swing time = swing share of the gait cycle x ankle travel / walking speed; the walking speed
   falls with obstacle height as tabled (Sci Rep 2022), scaled between subjects by dynamic similarity
   (Froude: speed ~ sqrt(g * leg length); Hof 1996), with trial-to-trial variability ``speed_cv``. Higher and
@@ -75,13 +82,21 @@ Published values and what each is used for
   (Titles and the length dependence were found with the project's search tool; the centimetre figures
   are quoted from memory.)
 - Chou & Draganich 1998, J Biomech 31:685: a trailing foot closer to the obstacle lowers trailing flexion,
-  toe clearance and swing time, roughly linearly (sign of ``trail_clearance_per_distance_mm_per_mm``; the
-  swing time follows from the shorter ankle travel; a closer foot reaches the obstacle earlier in its swing,
-  so its malleolus peaks earlier, with the thigh less far forward: ``ankle_peak_share_min`` lets it). Chen et al. 1991 (J Gerontol 46:M196): clearance rises
+  toe clearance and swing time, roughly linearly (sign of ``trail_gain_per_distance_per_mm`` and of
+  ``trail_clearance_per_distance_mm_per_mm``, which sets the drawn trailing clearance target recorded in
+  ``params``, no longer solved for; the swing time follows from the shorter ankle travel). Chen et al. 1991 (J Gerontol 46:M196): clearance rises
   non-linearly with height (the tabled values are interpolated piecewise-linearly, not fitted by a line).
-- Huang et al. 2025, arXiv 2504.19149: swing lengthens with height; from 7.5 to 30 cm the hip flexion
-  range grows about 1.5x while the knee range changes little (a check on the inverse kinematics, not a
-  parameter: measured trailing knee +0.17 deg/mm and thigh +0.06 deg/mm of height).
+- Xu 2025 CROSS_OBSTACLE_DATASET (Huang et al. 2025, arXiv 2504.19149; github.com/Hanyang-Xu/
+  CROSS_OBSTACLE_DATASET @ 81849cf), calibration subjects AB01-AB06 only (AB07, AB08 held out of every
+  choice), both limbs pooled (the data do not say which led), swing = hip minimum to knee minimum:
+  ``crossing_knee_deg_h*`` are the mean knee curves at shares 0, 0.1, ..., 1 of the swing (peaks 105.8 /
+  118.1 / 127.1 deg at 150 / 225 / 300 mm, at 0.50 of the swing), ``crossing_thigh_gain_deg_h*`` the mean
+  hip flexion gained since the swing's start (peaks 59.6 / 66.2 / 72.8 deg at 0.65-0.70); the gain SDs
+  (knee 0.07 + distance, thigh 0.13 + distance) and the timing SD (0.025 of the swing, the real knee-peak
+  timing SD 0.023-0.034) give between-trial SD envelopes 0.8-1.0 x the real ones (knee 7.3 / 7.8 / 8.4 deg,
+  thigh minus its trial mean 3.0 / 4.1 / 5.1 deg); ``stance_knee_min_deg`` = 10: the real knee flexion at
+  heel strike (mean 9.3 / 10.5 / 10.7 deg). Measured against them: ``obstacle_phase.sim.realism``
+  (``results/tables/realism.csv``). Huang et al. also report that the swing lengthens with height.
 - Moosabhoy & Gard 2006: level-walking minimum toe clearance 1.9 cm (``level_min_toe_clearance_mm``, the
   approach and closing steps).
 - Perry & Burnfield 2010 (Gait Analysis, 2nd ed.): swing 40 % and each double support 10 % of the cycle
@@ -110,25 +125,27 @@ Published values and what each is used for
   MTw figures used are of that order, the accelerometer ones on the noisy side. White noise per sample =
   density x sqrt(rate / 2) (the Nyquist bandwidth).
 
-Not from publications (modelling choices, named so in the config): the minimum first step, the slower
+Not from publications (modelling choices, named so in the config): the template's end fades and joins,
+the distance share of the trailing gains, the minimum first step, the slower
 initiation/termination steps, the keyframe timing shares of the crossing swings and their jitter, the
 malleolus path's shape (peak timing, forward-travel share at mid-swing), the inverse-kinematics span of the
 swing, the foot pitch at toe-off, the young-adult clearance share, the support-transfer share, the trailing
 double support after the lead landing, the lead landing floor, the mounting misalignment and the gyro
 random-walk drift, the trailing clearance-per-distance magnitude.
 
-Known limits (measured over the default 48 trials; see the tests and the report). The lead limb still flexes
-more than published crossing data suggest (peak knee 121-149 deg, median 133; thigh 77-113) and its
-malleolus peaks 253-315 mm above the obstacle (ankle_height_mm), because its toe must clear the obstacle's
-near edge while the foot is still close under the body, toe down; its nearest malleolus approach to the
-obstacle is 99-183 mm (median 131; published 16-17 cm). The trailing malleolus passes higher than published
-(nearest 139-288 mm, published 8-11 cm): the trailing foot hangs toe-down behind the body when its toe
-crosses the near edge. The trailing peak knee (106-140 deg, median 120) is above and its peak thigh (39-51
-deg) below the unverified 95-115 / 50-70 deg bands. Keeping the pelvis within a few centimetres
-(excursion 54-103 mm, median 58) needs a shorter crossing step than the published placement for most
-trials: the lead heel then lands 15 cm past the obstacle (median; 28 cm published, reached only by short
-crossings). The sagittal model has no pelvic rotation, list or heel-first landing, which in people lengthen
-the reach of the legs.
+Known limits (measured over the default 48 trials; see the tests and the realism table). The trailing
+swing's joint curves are the real ones, but the sagittal model (no pelvic elevation, hip abduction or
+circumduction, a pelvis already past the obstacle when the trailing foot leaves) does not carry the foot over
+the obstacle with them: the trailing toe passes below the obstacle's top while over it in 35 of the 48 trials
+(toe clearance median -61 mm, 5-95 % -218 / +125 mm; nearest malleolus approach median 124 mm, published
+8-11 cm). Nothing downstream reads the trailing foot, but the trailing foot is not a physical crossing. The
+lead swing is still the inverse kinematics of a planned malleolus path (not recalibrated): against the same
+real population it flexes more at the knee (peak knee median 12-21 deg above the real one per height) and
+its thigh segment starts in its heel rise from standing (no early rise the real swings have); its malleolus
+peaks 150-350 mm above the obstacle. The real swing starts at the hip minimum in pre-swing; the synthetic
+trailing thigh's minimum is at toe-off, so the synthetic segment holds the template's pre-swing part in the
+air. Keeping the pelvis within a few centimetres needs a shorter crossing step than the published placement
+for most trials (lead heel lands about 15 cm past the obstacle, 28 cm published).
 """
 
 from __future__ import annotations
@@ -137,6 +154,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
+from scipy.interpolate import CubicSpline
 from scipy.ndimage import gaussian_filter1d, maximum_filter1d
 
 from obstacle_phase.io.recording import MARKERS, Recording, TrialMeta
@@ -218,6 +236,10 @@ class _Swing:
     thigh_share: float
     clearance_target_mm: float
     box: tuple[float, float, float] | None  # obstacle (x_near, x_far, height) or None for level steps
+    #: crossing swings: relative gains of the knee and thigh excursions, timing shift (share of the swing)
+    knee_gain: float = 1.0
+    thigh_gain: float = 1.0
+    timing_shift: float = 0.0
 
 
 def _snap(t: float, dt: float) -> float:
@@ -283,6 +305,8 @@ def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body) -> d
     speed_z, heel_z, trail_c_z, lead_c_z = rng.standard_normal(4)
     stand_pre, stand_post = rng.uniform(-1, 1, 2) * cfg.stand_jitter_s
     share_jitter = rng.standard_normal(8) * cfg.keyframe_share_sd
+    # the trailing swing's knee gain, thigh gain, timing shift
+    crossing_z = rng.standard_normal(3)
 
     leg = body.leg_mm
     h_share = height / leg
@@ -367,7 +391,17 @@ def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body) -> d
             t_off = _snap(max(t_land - t_sw, t_prev + ds_s), dt)
             k_share = float(np.clip(k_share + share_jitter[2 * k], 0.2, 0.6))
             th_share = float(np.clip(th_share + share_jitter[2 * k + 1], k_share + 0.1, 0.85))
-            out.append(_Swing(leg_id, kind, t_off, t_land, land_x, k_share, th_share, c, box))
+            sw = _Swing(leg_id, kind, t_off, t_land, land_x, k_share, th_share, c, box)
+            if kind == "trail":
+                zk, zt, zs = crossing_z
+                # a closer trailing foot flexes less (Chou & Draganich 1998): part of the spread is distance
+                d_gain = cfg.trail_gain_per_distance_per_mm * (
+                    dist - 0.5 * (cfg.obstacle_distance_mm_min + cfg.obstacle_distance_mm_max))
+                sw.knee_gain = max(0.5, 1.0 + d_gain + cfg.crossing_knee_gain_sd * zk)
+                sw.thigh_gain = max(0.5, 1.0 + d_gain + cfg.crossing_thigh_gain_sd * zt)
+                # |shift| < 0.25 keeps the warped time monotone (see _crossing_joint_curves)
+                sw.timing_shift = float(np.clip(cfg.crossing_timing_sd_share * zs, -0.15, 0.15))
+            out.append(sw)
             t_prev = t_land
         return out, t_prev
 
@@ -596,6 +630,9 @@ def _solve_swing(sw: _Swing, t: np.ndarray, pelvis: np.ndarray, legs: dict, cfg:
         stretch = float(np.max(np.hypot(*(ankle - pelvis[idx]).T)) / reach_max)
         return toe_c, foot_c, (th_s, ka_s, heel, toe, ankle, stretch)
 
+    if sw.kind == "trail":
+        return _solve_crossing_swing(sw, ts, idx, pelvis, legs, cfg, body, an_s,
+                                     (b_th0, b_th1, b_ka0, b_ka1))
     lo, hi = base + body.ankle_height_mm, base + body.ankle_height_mm + cfg.ankle_peak_above_max_mm
     if evaluate(lo)[0] >= sw.clearance_target_mm:
         z = lo
@@ -617,6 +654,100 @@ def _solve_swing(sw: _Swing, t: np.ndarray, pelvis: np.ndarray, legs: dict, cfg:
         gap_x = np.maximum(np.maximum(x0 - ankle[:, 0], ankle[:, 0] - x1), 0.0)
         malleolus_mm = float(np.min(np.hypot(gap_x, np.maximum(ankle[:, 1] - h, 0.0))))
     return {"gain": z - base, "toe_clearance_mm": toe_c, "foot_clearance_mm": foot_c,
+            "peak_thigh_deg": float(np.rad2deg(th_s.max())), "peak_knee_deg": float(np.rad2deg(ka_s.max())),
+            "swing_s": sw.t_land_s - sw.t_off_s, "min_toe_height_mm": float(toe[:, 1].min()),
+            "peak_ankle_z_mm": float(ankle[:, 1].max()), "stretch": stretch,
+            "malleolus_obstacle_mm": malleolus_mm,
+            "t_knee_peak_s": float(ts[np.argmax(ka_s)]), "t_thigh_peak_s": float(ts[np.argmax(th_s)])}
+
+
+def crossing_templates_deg(cfg: SynthConfig, height_mm: float) -> tuple[np.ndarray, np.ndarray]:
+    """(knee, thigh gain) template knot values at one obstacle height, deg (linear between the heights)."""
+    hs = np.asarray(cfg.crossing_template_heights_mm, dtype=float)
+    out = []
+    for joint in ("knee_deg", "thigh_gain_deg"):
+        table = np.array([getattr(cfg, f"crossing_{joint}_{tag}") for tag in ("h150", "h225", "h300")], float)
+        out.append(np.array([extrapolated_interp(height_mm, hs, table[:, k]) for k in range(table.shape[1])]))
+    return out[0], out[1]
+
+
+def _smooth01(x: np.ndarray) -> np.ndarray:
+    """Quintic smoothstep of ``x`` clipped to [0, 1] (C2 at both ends)."""
+    x = np.clip(x, 0.0, 1.0)
+    return 10 * x**3 - 15 * x**4 + 6 * x**5
+
+
+def _template_share_at_deg(knots_deg: np.ndarray, value_deg: float, share_max: float) -> float:
+    """First share of the swing (<= ``share_max``) at which the rising template reaches ``value_deg``."""
+    u = np.linspace(0.0, share_max, 301)
+    curve = CubicSpline(np.linspace(0.0, 1.0, len(knots_deg)), knots_deg)(u)
+    above = np.flatnonzero(curve >= value_deg)
+    return float(u[above[0]]) if above.size else float(share_max)
+
+
+def _template_curve_deg(knots_deg: np.ndarray, uw: np.ndarray, gain: float) -> np.ndarray:
+    """The template at warped time ``uw``, its excursion from its starting value times ``gain``, deg."""
+    spline = CubicSpline(np.linspace(0.0, 1.0, len(knots_deg)), knots_deg)
+    return knots_deg[0] + gain * (spline(uw) - knots_deg[0])
+
+
+def _solve_crossing_swing(sw: _Swing, ts: np.ndarray, idx: np.ndarray, pelvis: np.ndarray, legs: dict,
+                          cfg: SynthConfig, body: _Body, an_s: np.ndarray, bounds: tuple) -> dict:
+    """Fill the trailing swing's thigh and knee from the real-crossing templates (see module docstring).
+
+    Each joint follows the template (its excursion from the template's start times the swing's gain) on a
+    time warped by the swing's timing shift, starting from the toe-off stance state (the knee: its
+    difference fading out over ``crossing_end_share_of_swing``) and fading to the landing stance state over
+    the same share at the end; C2 quintics join the stance states over ``crossing_blend_share_of_swing``.
+    The foot follows by forward kinematics: its clearance is measured, not imposed.
+    """
+    dt = cfg.sim_dt_s
+    b_th0, b_th1, b_ka0, b_ka1 = bounds
+    th, ka, an = legs[sw.leg]["theta"], legs[sw.leg]["kappa"], legs[sw.leg]["ankle"]
+    t0, t1 = ts[0], ts[-1]
+    u = (ts - t0) / (t1 - t0)
+    uw = u + sw.timing_shift * 4.0 * u * (1.0 - u)
+    knee_knots, thigh_knots = crossing_templates_deg(cfg, sw.box[2])
+    # the template runs from the thigh minimum. Where the stance already passed it (thigh rising at toe-off:
+    # the lead limb, whose heel rise starts from standing), the swing takes up the template from where its
+    # knee has the flexion the stance leaves at toe-off; where the thigh is still extending at toe-off (the
+    # trailing limb), the template starts at toe-off
+    u_off = (_template_share_at_deg(knee_knots, float(np.rad2deg(b_ka0[0])), cfg.crossing_toe_off_share_max)
+             if b_th0[1] > 0 else 0.0)
+    ut = u_off + (1.0 - u_off) * uw
+    knee_t = np.deg2rad(_template_curve_deg(knee_knots, ut, sw.knee_gain))
+    thigh_t = np.deg2rad(_template_curve_deg(thigh_knots, ut, sw.thigh_gain))
+    # the stance states differ from the template's ends (the thigh by the pelvis offset, the knee by the
+    # model's stance flexion): each end's difference fades out over crossing_end_share_of_swing, so the
+    # middle of the swing is the template's
+    e = cfg.crossing_end_share_of_swing
+    fade_in = 1.0 - _smooth01(u / e)
+    fade_out = _smooth01((u - (1.0 - e)) / e)
+    # thigh: the template is relative to its start, so it starts at the stance state and only its end fades
+    th_curve = thigh_t - thigh_t[0] + b_th0[0]
+    th_curve = th_curve + (b_th1[0] - th_curve[-1]) * fade_out
+    ka_curve = knee_t + (b_ka0[0] - knee_t[0]) * fade_in + (b_ka1[0] - knee_t[-1]) * fade_out
+    i_a = max(2, round(cfg.crossing_blend_share_of_swing * (len(ts) - 1)))
+    i_b = len(ts) - 1 - i_a
+    reach_max = body.reach_mm(np.deg2rad(cfg.stance_knee_min_deg))
+
+    th_s, ka_s = th_curve, ka_curve
+    for arr, b0, b1 in ((th_s, b_th0, b_th1), (ka_s, b_ka0, b_ka1)):
+        arr[:i_a + 1] = quintic_hermite(ts[:i_a + 1], np.array([t0, ts[i_a]]), np.array([b0[0], arr[i_a]]),
+                                        np.array([b0[1], (arr[i_a + 1] - arr[i_a - 1]) / (2 * dt)]),
+                                        np.array([b0[2], (arr[i_a + 1] - 2 * arr[i_a] + arr[i_a - 1]) / dt**2]))
+        arr[i_b:] = quintic_hermite(ts[i_b:], np.array([ts[i_b], t1]), np.array([arr[i_b], b1[0]]),
+                                    np.array([(arr[i_b + 1] - arr[i_b - 1]) / (2 * dt), b1[1]]),
+                                    np.array([(arr[i_b + 1] - 2 * arr[i_b] + arr[i_b - 1]) / dt**2, b1[2]]))
+    _, ankle = forward_kinematics(pelvis[idx], th_s, ka_s, body.thigh_mm, body.shank_mm)
+    heel, toe = _foot_points(ankle, th_s - ka_s + an_s, body)
+    toe_c, foot_c = _clearance(heel, toe, sw.box)
+    th[idx], ka[idx], an[idx] = th_s, ka_s, an_s
+    x0, x1, h = sw.box
+    gap_x = np.maximum(np.maximum(x0 - ankle[:, 0], ankle[:, 0] - x1), 0.0)
+    malleolus_mm = float(np.min(np.hypot(gap_x, np.maximum(ankle[:, 1] - h, 0.0))))
+    stretch = float(np.max(np.hypot(*(ankle - pelvis[idx]).T)) / reach_max)
+    return {"thigh_range_deg": float(np.rad2deg(th_s.max() - th_s.min())), "toe_clearance_mm": toe_c, "foot_clearance_mm": foot_c,
             "peak_thigh_deg": float(np.rad2deg(th_s.max())), "peak_knee_deg": float(np.rad2deg(ka_s.max())),
             "swing_s": sw.t_land_s - sw.t_off_s, "min_toe_height_mm": float(toe[:, 1].min()),
             "peak_ankle_z_mm": float(ankle[:, 1].max()), "stretch": stretch,
@@ -735,6 +866,7 @@ def generate_trial(subject, trial: str, cfg: SynthConfig, rng: np.random.Generat
                   lead_toe_clearance_mm=summary["lead"]["toe_clearance_mm"],
                   trail_peak_knee_deg=summary["trail"]["peak_knee_deg"],
                   trail_peak_thigh_deg=summary["trail"]["peak_thigh_deg"],
+                  trail_thigh_range_deg=summary["trail"]["thigh_range_deg"],
                   lead_peak_knee_deg=summary["lead"]["peak_knee_deg"],
                   lead_peak_thigh_deg=summary["lead"]["peak_thigh_deg"],
                   trail_swing_s=summary["trail"]["swing_s"], lead_swing_s=summary["lead"]["swing_s"],
