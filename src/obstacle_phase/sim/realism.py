@@ -46,7 +46,7 @@ RMSE_TARGET_DEG = {"knee": 5.0, "thigh": 4.0}
 PEAK_SHARE_TOL = 0.03
 SD_RATIO_RANGE = (0.7, 1.4)
 REAL_POPULATION = ("Xu 2025 crossings at this height, both limbs pooled (Xu does not label roles and its "
-                   "knee-peak timing does not separate two groups)")
+                   "knee-peak timing does not separate two groups; the Awinda laps' role labels are not used)")
 
 TABLE_COLUMNS = ["height_mm", "role", "subjects", "joint", "measure", "real", "synthetic", "value", "target",
                  "holds", "n_real", "n_synthetic", "real_population"]
