@@ -202,7 +202,11 @@ def test_events_agree_with_the_generator_within_two_frames(tmp_path_factory):
         truth = pd.read_parquet(row.truth_path)
         at = np.interp([row.end_t_s, row.trail_knee_min_t_s], truth["t_s"], truth["knee_deg"])
         assert at[0] - at[1] < 0.2, row.trial_id
-    assert (end_err <= 2 * frame_s).mean() >= 0.75
+    # The generator's knee now follows the real crossing curves, whose minimum at landing is lopsided (the
+    # Xu 2025 mean extends 2.3 deg per % of the cycle into heel strike and flexes 0.1-0.3 deg per % after):
+    # the detection smoothing moves such a minimum towards its slow side, 13-20 ms late here (measured at
+    # 245a357; the old generator's symmetric minimum gave >= 75 % within two frames). Bounded at 3 frames.
+    assert (end_err <= 3 * frame_s).all(), end_err.max()
     # the ankle window is framed by the lead ankle's lift and landing; the IMU's stance detection sets its
     # edges, and the heel's first slow rise stays under the ZUPT's acceleration limit a few frames: 4 frames
     assert ((seg["ankle_start_t_s"] - seg["lead_ankle_lift_t_s"]).abs() <= 4 * frame_s).all()

@@ -35,6 +35,15 @@ def entries(cmds):
     return [c for c in cmds if c.entered]
 
 
+def confirmed_t_s(w, tr):
+    """First sample after the onset at which the thigh has risen swing_confirm_rise_deg above its onset value: the
+    earliest the controller may confirm a swing. (The generator's trailing thigh follows the real crossing
+    curves, which rise slowly out of their minimum: 8 deg takes 80-110 ms, not the old generator's < 60 ms.)"""
+    t, th = w["t_s"], w["thigh_deg"]
+    v0 = np.interp(tr["onset_t_s"], t, th)
+    return float(t[(t >= tr["onset_t_s"]) & (th >= v0 + ControllerConfig().swing_confirm_rise_deg)][0])
+
+
 def test_a_walk_with_several_crossings_enters_each_once_at_its_onset_and_walks_level_between(walk):
     w, truths, ds = walk
     ctl = CrossingController(OraclePredictor(ds), ControllerConfig())
@@ -42,8 +51,9 @@ def test_a_walk_with_several_crossings_enters_each_once_at_its_onset_and_walks_l
     ent = entries(cmds)
     assert len(ent) == N_TRIALS
     for e, tr in zip(ent, truths, strict=True):
-        # entered after the thigh's minimum once it has risen swing_confirm_rise_deg: within 60 ms of onset
-        assert tr["onset_t_s"] <= e.t_s <= tr["onset_t_s"] + 0.06, (e.t_s, tr)
+        # entered after the thigh's minimum once it has risen swing_confirm_rise_deg (one sample of slack: the
+        # controller measures the rise from its own running minimum, the truth's onset is interpolated)
+        assert tr["onset_t_s"] <= e.t_s <= confirmed_t_s(w, tr) + 1.0 / 150.0, (e.t_s, tr)
         assert e.trigger == "ankle"
     states = np.array([c.state for c in cmds])
     t = w["t_s"]
@@ -61,9 +71,11 @@ def test_a_walk_with_several_crossings_enters_each_once_at_its_onset_and_walks_l
     knee = np.array([c.knee_set_point_deg for c in cmds])
     assert np.all(np.isfinite(knee)) and all(c.reason == "" for c in cmds)
     # with the recorded trajectory as prediction, the crossing's knee set point follows the recorded knee:
-    # errors come from the estimated progress only (a few % of the swing on the steep knee curve)
+    # errors come from the estimated progress only. The generator's knee follows the real crossing curves
+    # (about 200 deg per swing on average, peaks 300-440), so the estimator's ~6 % progress RMSE on these
+    # swings (measured at 245a357) gives ~10 deg; 12 deg bounds it (the old generator's flatter swings: 8)
     err = knee[crossing] - w["knee_deg"][crossing]
-    assert np.sqrt(np.mean(err ** 2)) < 8.0
+    assert np.sqrt(np.mean(err ** 2)) < 12.0
     assert not any(c.state == "fault" for c in cmds)
 
 
@@ -76,7 +88,7 @@ def test_flag_trigger_alone_enters_only_the_flagged_crossings(walk):
     cmds = run(CrossingController(OraclePredictor(ds), ControllerConfig(trigger="flag")), w, flags)
     ent = entries(cmds)
     assert len(ent) == 1 and ent[0].trigger == "flag"
-    assert flagged["onset_t_s"] <= ent[0].t_s <= flagged["onset_t_s"] + 0.06
+    assert flagged["onset_t_s"] <= ent[0].t_s <= confirmed_t_s(w, flagged) + 1.0 / 150.0
     # no flag at all: every swing is level walking
     none = run(CrossingController(OraclePredictor(ds), ControllerConfig(trigger="flag")), w)
     assert not entries(none) and {c.state for c in none} == {"stance", "level_swing"}
@@ -102,7 +114,7 @@ def test_predictor_refusing_its_inputs_holds_the_safe_set_point_and_says_why(wal
     assert faults and all(c.knee_set_point_deg == 7.5 for c in faults)
     assert all("predictor refused its inputs" in c.reason and "ankle_height_mm" in c.reason for c in faults)
     t_first = faults[0].t_s
-    assert truths[0]["onset_t_s"] <= t_first <= truths[0]["onset_t_s"] + 0.06
+    assert truths[0]["onset_t_s"] <= t_first <= confirmed_t_s(w, truths[0]) + 1.0 / 150.0
     # held for fault_hold_s, then back to stance and level walking; every crossing faults the same way
     first_run = [c.t_s for c in faults if c.t_s < truths[0]["stop_t_s"]]
     assert 0.5 - 0.01 <= first_run[-1] - first_run[0] <= 0.5 + 0.02

@@ -5,10 +5,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 jsonschema = pytest.importorskip("jsonschema")
 
+from obstacle_phase.control import ControllerConfig
 from obstacle_phase.control.replay import SCHEMAS
 
 REPO = Path(__file__).resolve().parents[2]
@@ -47,7 +49,12 @@ def test_replay_writes_every_channel_and_the_controllers_decisions(synthetic_rec
     assert "crossing" in states and "level_swing" in states and "fault" not in states
     # the crossing is where the recording's trailing crossing swing is (generator's events, mocap clock)
     t_cross = [c["t_s"] for c in cmds if c["state"] == "crossing"]
-    assert trial.events["trail_thigh_min_t_s"] <= t_cross[0] <= trial.events["trail_thigh_min_t_s"] + 0.08
+    # entered once the thigh has risen swing_confirm_rise_deg above its minimum (the truth's time of that,
+    # + 2 mocap frames: the replay's thigh comes from noisy markers)
+    t_min = trial.events["trail_thigh_min_t_s"]
+    tt, th = trial.truth["t_s"].to_numpy(), trial.truth["thigh_deg"].to_numpy()
+    t_rise = tt[(tt >= t_min) & (th >= np.interp(t_min, tt, th) + ControllerConfig().swing_confirm_rise_deg)][0]
+    assert t_min <= t_cross[0] <= t_rise + 2.0 / trial.recording.meta.mocap_rate_hz
     assert len(rep["/control/match"]) == len(t_cross)
     # control messages are stamped with their frame's mocap time, like the markers
     assert all(m.log_time == round(json.loads(m.data)["t_s"] * 1e9) for _, m in rep["/control/command"])
