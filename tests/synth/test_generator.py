@@ -132,6 +132,20 @@ def test_trailing_toe_clearance_is_measured_on_the_toe_path(default_trials):
         assert tr.params["trail_toe_clearance_mm"] > lowest - 5.0
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 10, known gap: with the real trailing knee/thigh curves the sagittal model's trailing toe passes "
+    "below the obstacle's top in 35 of the 48 default trials (min -242 mm, median -61 mm at 245a357); the "
+    "mechanisms measured and why none landed: docs/realism.md, 'Toe clearance'"))
+def test_trailing_toe_clears_the_obstacle_on_the_default_trials(default_trials):
+    c = np.array([tr.params["trail_toe_clearance_mm"] for tr in default_trials])
+    assert np.all(c > 0), np.sort(c)[:5]
+
+
+def test_lead_toe_clears_the_obstacle_on_the_default_trials(default_trials):
+    c = np.array([tr.params["lead_toe_clearance_mm"] for tr in default_trials])
+    assert np.all(c > 0), np.sort(c)[:5]
+
+
 def test_noise_free_markers_reproduce_the_truth_angles_to_1e_6_deg(clean_trials):
     for tr in clean_trials:
         m = tr.recording.markers

@@ -137,8 +137,9 @@ Known limits (measured over the default 48 trials; see the tests and the realism
 swing's joint curves are the real ones, but the sagittal model (no pelvic elevation, hip abduction or
 circumduction, a pelvis already past the obstacle when the trailing foot leaves) does not carry the foot over
 the obstacle with them: the trailing toe passes below the obstacle's top while over it in 35 of the 48 trials
-(toe clearance median -61 mm, 5-95 % -218 / +125 mm; nearest malleolus approach median 124 mm, published
-8-11 cm). Nothing downstream reads the trailing foot, but the trailing foot is not a physical crossing. The
+(toe clearance median -61 mm, 5-95 % -218 / +125 mm, minimum -131 / -242 / -231 mm at obstacles of 150-200 /
+200-250 / 250-300 mm; nearest malleolus approach median 124 mm, published 8-11 cm; what was tried against it:
+docs/realism.md). Nothing downstream reads the trailing foot, but the trailing foot is not a physical crossing. The
 lead swing is still the inverse kinematics of a planned malleolus path (not recalibrated): against the same
 real population it flexes more at the knee (peak knee median 12-21 deg above the real one per height) and
 its thigh segment starts in its heel rise from standing (no early rise the real swings have); its malleolus
