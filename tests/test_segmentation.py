@@ -205,7 +205,7 @@ def test_events_agree_with_the_generator_within_two_frames(tmp_path_factory):
     # The generator's knee now follows the real crossing curves, whose minimum at landing is lopsided (the
     # Xu 2025 mean extends 2.3 deg per % of the cycle into heel strike and flexes 0.1-0.3 deg per % after):
     # the detection smoothing moves such a minimum towards its slow side, 13-20 ms late here (measured at
-    # f4783d4; the old generator's symmetric minimum gave >= 75 % within two frames). Bounded at 3 frames.
+    # ef0c611; the old generator's symmetric minimum gave >= 75 % within two frames). Bounded at 3 frames.
     assert (end_err <= 3 * frame_s).all(), end_err.max()
     # the ankle window is framed by the lead ankle's lift and landing; the IMU's stance detection sets its
     # edges, and the heel's first slow rise stays under the ZUPT's acceleration limit a few frames: 4 frames

@@ -73,7 +73,7 @@ def test_a_walk_with_several_crossings_enters_each_once_at_its_onset_and_walks_l
     # with the recorded trajectory as prediction, the crossing's knee set point follows the recorded knee:
     # errors come from the estimated progress only. The generator's knee follows the real crossing curves
     # (about 200 deg per swing on average, peaks 300-440), so the estimator's ~6 % progress RMSE on these
-    # swings (measured at f4783d4) gives ~10 deg; 12 deg bounds it (the old generator's flatter swings: 8)
+    # swings (measured at ef0c611) gives ~10 deg; 12 deg bounds it (the old generator's flatter swings: 8)
     err = knee[crossing] - w["knee_deg"][crossing]
     assert np.sqrt(np.mean(err ** 2)) < 12.0
     assert not any(c.state == "fault" for c in cmds)
@@ -197,7 +197,7 @@ def test_the_controller_runs_without_torch(walk, tmp_path):
 @pytest.mark.xfail(strict=True, reason=(
     "issue 10: on the generator's real-shaped trailing swings (Xu 2025 mean curves) the crossing thighs rise "
     "at 185-264 deg/s over 50 ms and the level steps from standing at 159-204 deg/s (measured on this walk "
-    "with the generator at f4783d4; the old generator: 307-331 and 55-216): the 199 deg/s trigger misses one "
+    "with the generator at ef0c611; the old generator: 307-331 and 55-216): the 199 deg/s trigger misses one "
     "of the four crossings, enters two 116-126 ms and one 180 ms after the onset, and one level step. "
     "Reported for the trigger's owner (its threshold was set on the Awinda laps)"))
 def test_thigh_trigger_enters_every_crossing_mid_swing_from_the_prosthetic_thigh_alone(walk):

@@ -110,7 +110,7 @@ def test_baselines_on_the_default_trials_are_worse_than_the_estimator_but_sane()
 @pytest.mark.xfail(strict=True, reason=(
     "issue 10: on the generator's real-shaped trailing swings (the Xu 2025 mean crossing curves) the thigh "
     "phase portrait beats the paper's estimator on the noise-free default test trials: progress RMSE 0.76 % "
-    "against 0.88 % (measured at f4783d4), as on the real crossings (issue 10). Reported, not hidden; left "
+    "against 0.88 % (measured at ef0c611), as on the real crossings (issue 10). Reported, not hidden; left "
     "for the estimator's owner"))
 def test_the_phase_portrait_baseline_is_worse_than_the_estimator_on_the_default_trials():
     rmse = _default_trial_rmse()

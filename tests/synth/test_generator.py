@@ -134,7 +134,7 @@ def test_trailing_toe_clearance_is_measured_on_the_toe_path(default_trials):
 
 @pytest.mark.xfail(strict=True, reason=(
     "issue 10, known gap: with the real trailing knee/thigh curves the sagittal model's trailing toe passes "
-    "below the obstacle's top in 35 of the 48 default trials (min -242 mm, median -61 mm at f4783d4); the "
+    "below the obstacle's top in 35 of the 48 default trials (min -242 mm, median -61 mm at ef0c611); the "
     "mechanisms measured and why none landed: docs/realism.md, 'Toe clearance'"))
 def test_trailing_toe_clears_the_obstacle_on_the_default_trials(default_trials):
     c = np.array([tr.params["trail_toe_clearance_mm"] for tr in default_trials])
