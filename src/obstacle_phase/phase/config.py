@@ -243,6 +243,6 @@ class PhaseConfig:
         validate(self, s)
         for joint in ("thigh", "knee"):
             lo, hi = getattr(self, f"reference_{joint}_min_deg"), getattr(self, f"reference_{joint}_max_deg")
-            check(lo < hi, s, f"reference_{joint}_min_deg", f"finite, < reference_{joint}_max_deg", lo)
+            check(lo < hi, s, f"reference_{joint}_min_deg", f"< reference_{joint}_max_deg (= {hi})", lo)
         check(self.sy_min_step <= self.sy_track_step, s, "sy_min_step", "0 < sy_min_step <= sy_track_step",
               self.sy_min_step)
