@@ -101,7 +101,7 @@ def test_the_cached_composition_equals_hydras_own():
     from obstacle_phase.config import CONF_DIR, _hydra_compose
 
     for overrides in ([], ["phase.n=30"], ["experiment=quick"], ["synth.trials_per_subject=5", "experiment=quick"],
-                      ["data=raw", "seed=3"], ["rate.rates_hz=[25,50]", "plot.formats=[svg]"],
+                      ["data=raw", "seed=3"], ["rate.rates_hz=[25,50]", "plot.style=ticks"],
                       ["phase.local_cost=abs", "++phase.extra=1"]):
         cached = OmegaConf.to_container(compose_config(overrides))
         assert cached == OmegaConf.to_container(_hydra_compose(str(CONF_DIR), overrides)), overrides
@@ -128,7 +128,7 @@ def test_string_options_are_enums_equal_to_their_strings():
     ("plot.style=nope", "plot.style: expected one of 'white'"),
     ("phase.local_cost=nope", "phase.local_cost: expected one of 'segment', 'abs', 'squared', got 'nope'"),
     ("phase.n=abc", "phase.n: expected an integer >= 4 and <= 100000, got 'abc'"),
-    ("plot.formats=[]", "plot.formats: expected a list of at least 1"),
+    ("plot.formats=[]", "config: Could not override 'plot.formats'"),  # a dead field, removed: unknown
     ("seed=-1", "seed: expected a finite number >= 0 and <= 4294967295, got -1"),
     ("seed=4294967296", "seed: expected a finite number >= 0 and <= 4294967295, got 4294967296"),
     ("noise.sigma_deg_min=2.0", "noise.sigma_deg_min: expected <= sigma_deg_max"),

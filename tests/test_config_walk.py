@@ -141,7 +141,7 @@ def _names(key: str) -> tuple[str, ...]:
 def test_the_walk_covers_every_section_nested_fields_and_lists():
     keys = set(IDS)
     for expected in ("seed", "data.source", "data.subjects", "data.subjects.0.height_cm",
-                     "phase.n", "phase.local_cost", "rate.methods", "real.heights_mm", "plot.formats",
+                     "phase.n", "phase.local_cost", "rate.methods", "real.heights_mm", "plot.style",
                      "control.trigger", "control.level_thigh_deg", "import.ahrs_gain", "import.marker_aliases"):
         assert expected in keys, expected
     sections = {k.split(".")[0] for k in keys if "." in k}

@@ -3,10 +3,6 @@
 # tests/test_config.py checks that this file and the schema agree.
 # resolution of the PNG figures, dots per inch
 dpi: 150
-# file formats of the figures
-formats:
-- png
-- pdf
 # seaborn style
 style: whitegrid
 # seaborn context (font sizes)

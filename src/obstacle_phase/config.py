@@ -187,21 +187,12 @@ class PlotPalette(enum.StrEnum):
     colorblind = "colorblind"
 
 
-class PlotFormat(enum.StrEnum):
-    """File formats of the figures."""
-
-    png = "png"
-    pdf = "pdf"
-    svg = "svg"
-
-
 @dataclass
 class PlotConfig:
-    """Plotting options only: a change here reruns the plotting rules and nothing else."""
+    """Plotting options only: a change here reruns the plotting rules and nothing else. (Every figure rule
+    writes PNG and PDF: its outputs name the files, so the formats are no option.)"""
 
     dpi: int = param(150, doc="resolution of the PNG figures, dots per inch", ge=30, le=1200)
-    formats: list[PlotFormat] = param(factory=lambda: [PlotFormat.png, PlotFormat.pdf],
-                                      doc="file formats of the figures", min_items=1, max_items=3)
     style: PlotStyle = param(PlotStyle.whitegrid, doc="seaborn style")
     context: PlotContext = param(PlotContext.paper, doc="seaborn context (font sizes)")
     palette: PlotPalette = param(PlotPalette.colorblind, doc="seaborn palette for one colour per method")
