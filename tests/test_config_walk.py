@@ -52,8 +52,7 @@ def _walk(cls: type, prefix: str):
         yield key, tp, rules_of(cls, f), f.metadata.get("doc", "")
 
 
-#: synth's fields are being recalibrated by helper realism; its section is converted once that has landed
-COMPOSED = [x for x in _walk(Config, "") if not x[0].startswith("synth.")]
+COMPOSED = list(_walk(Config, ""))
 CONTROL = list(_walk(ControllerConfig, "control"))
 IMPORT = list(_walk(ImportConfig, "import"))
 ALL = [("compose", *x) for x in COMPOSED] + [("control", *x) for x in CONTROL] + [("import", *x) for x in IMPORT]
@@ -141,12 +140,11 @@ def _names(key: str) -> tuple[str, ...]:
 def test_the_walk_covers_every_section_nested_fields_and_lists():
     keys = set(IDS)
     for expected in ("seed", "data.source", "data.subjects", "data.subjects.0.height_cm",
-                     "phase.n", "phase.local_cost", "rate.methods", "real.heights_mm", "plot.style",
+                     "synth.trials_per_subject", "phase.n", "phase.local_cost", "rate.methods", "real.heights_mm", "plot.style",
                      "control.trigger", "control.level_thigh_deg", "import.ahrs_gain", "import.marker_aliases"):
         assert expected in keys, expected
     sections = {k.split(".")[0] for k in keys if "." in k}
-    assert sections >= {f.name for f in dataclasses.fields(Config) if f.name not in ("seed", "synth")} | {
-        "control", "import"}
+    assert sections >= {f.name for f in dataclasses.fields(Config) if f.name != "seed"} | {"control", "import"}
 
 
 @pytest.mark.parametrize("where, key, tp, meta, doc", ALL, ids=IDS)

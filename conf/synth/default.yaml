@@ -1,106 +1,204 @@
 # synth: defaults of the schema (obstacle_phase.config.Config.synth).
 # Regenerate with `python -m obstacle_phase.config --write-defaults` after changing the schema;
 # tests/test_config.py checks that this file and the schema agree.
+# trials generated per subject
 trials_per_subject: 24
+# obstacle height, drawn uniformly per trial between min and max, mm
 obstacle_height_mm_min: 150.0
+# see obstacle_height_mm_min
 obstacle_height_mm_max: 300.0
+# obstacle length along the walking direction, drawn uniformly per trial, mm
 obstacle_length_mm_min: 140.0
+# see obstacle_length_mm_min
 obstacle_length_mm_max: 270.0
+# approach distance from the trailing toe to the obstacle, drawn uniformly per trial, mm
 obstacle_distance_mm_min: 100.0
+# see obstacle_distance_mm_min
 obstacle_distance_mm_max: 300.0
+# motion-capture frame rate, Hz
 mocap_rate_hz: 120.0
+# IMU sample rate, Hz
 imu_rate_hz: 100.0
+# Gaussian noise on every marker coordinate, SD, mm
 marker_noise_mm: 1.0
+# occlusion gaps (NaN runs) per marker per trial: Poisson mean, and gap length range in frames
 occlusion_gaps_per_marker: 0.5
+# shortest occlusion gap, frames
 occlusion_min_frames: 2
+# longest occlusion gap, frames
 occlusion_max_frames: 8
+# IMU clock offset (imu_time - mocap_time) drawn uniformly per trial; >= 0 keeps IMU stamps >= 0
 imu_clock_offset_s_min: 0.2
+# see imu_clock_offset_s_min
 imu_clock_offset_s_max: 3.0
+# Xsens MTw Awinda sensor specifications (user manual MW0502P; see generator docstring)
 acc_noise_density_ug_per_rthz: 200.0
+# accelerometer bias, SD per axis and trial, mg (MTw Awinda specification)
 acc_bias_sd_mg: 0.1
+# gyroscope noise density, deg/s per sqrt(Hz) (MTw Awinda specification)
 gyro_noise_density_degps_per_rthz: 0.01
+# gyroscope bias, SD per axis and trial, deg/h (MTw Awinda in-run bias stability)
 gyro_bias_sd_deg_per_h: 10.0
+# gyro bias random walk (drift) in deg/s per sqrt(s); modelling choice, 0 disables
 gyro_drift_degps_per_rts: 0.002
+# sensor-on-shank mounting misalignment, SD per axis (modelling choice)
 imu_mount_misalignment_sd_deg: 3.0
+# thigh length as a share of the leg length (Winter 2009)
 thigh_share_of_leg: 0.499
+# foot length as a share of body height (Winter 2009)
 foot_length_share_of_height: 0.152
+# ankle (malleolus) height above the sole as a share of body height (Winter 2009)
 ankle_height_share_of_height: 0.039
+# lateral malleolus position along the foot from the heel (modelling choice)
 ankle_from_heel_share_of_foot: 0.25
+# distance between the two ASIS markers as a share of body height
 inter_asis_share_of_height: 0.14
+# lateral distance of each hip joint centre from the pelvis midline, mm
 hip_joint_half_width_mm: 85.0
+# lateral distance between the feet, mm
 step_width_mm: 100.0
+# lateral offset of the femoral epicondyle marker from the knee joint centre, mm
 epicondyle_lateral_mm: 50.0
+# lateral offset of the malleolus marker from the ankle joint centre, mm
 malleolus_lateral_mm: 35.0
+# obstacle heights (share of leg length) of the crossing-speed table (Sci Rep 2022), strictly increasing
 speed_table_height_share:
 - 0.1
 - 0.2
 - 0.3
+# walking speed at each height of speed_table_height_share, m/s
 speed_table_mps:
 - 0.8
 - 0.7
 - 0.64
+# leg length at which the tabled speeds are taken as measured, for the Froude scaling (modelling choice)
 speed_ref_leg_length_mm: 870.0
+# trial-to-trial coefficient of variation of the walking speed
 speed_cv: 0.05
+# gait initiation / termination steps are slower than the crossing (modelling choice)
 start_stop_speed_share: 0.7
+# swing as a share of the gait cycle in level walking (Perry & Burnfield 2010)
 swing_share_of_cycle: 0.4
+# each double support as a share of the gait cycle (Perry & Burnfield 2010)
 double_support_share_of_cycle: 0.1
+# standing still before the first step, s
 stand_before_s: 1.0
+# standing still after the last step, s
 stand_after_s: 1.0
+# trial-to-trial jitter of the standing times, SD, s
 stand_jitter_s: 0.1
+# time for the body to settle at the start and end of a trial, s
 settle_s: 0.3
+# the pelvis speeds up from standing and slows to standing over this time (modelling choice)
 gait_ramp_s: 0.8
+# shortest double support of any step, s
 min_double_support_s: 0.05
+# the trailing foot stays this share of its cycle on the ground after the lead landing (modelling choice;
+# level walking: double_support_share_of_cycle)
 trail_double_support_share_of_cycle: 0.07
+# the closing step lands when the pelvis still has this share of the step to go (modelling choice)
 close_land_before_stop_share: 0.1
+# lead stride (ankle travel of the sound leg over the obstacle) as share of leg length (Sci Rep 2022: 135-140
+# %); the first step from standing takes up the rest, at least the minimum (modelling choice)
 lead_stride_share_of_leg: 1.375
+# shortest first step from standing, share of leg length
 approach_step_min_share_of_leg: 0.2
+# lead heel lands this far past the obstacle (J Sports Sci Med 2014;13:724)
 lead_heel_past_obstacle_mm: 280.0
+# trial-to-trial SD of the lead heel's landing distance past the obstacle, mm
 lead_heel_past_obstacle_sd_mm: 30.0
+# the lead heel lands at least this far past the obstacle, mm
 lead_heel_past_obstacle_min_mm: 150.0
+# largest drop of the pelvis below standing at the lead landing (see the generator docstring)
 pelvis_max_drop_mm: 50.0
+# trailing ankle travel over the obstacle as share of leg length (Sci Rep 2022: lead stride 135-140 %)
 trail_stride_share_of_leg: 1.375
+# the trailing foot lands at least this far past the lead foot, mm
 trail_min_step_past_lead_mm: 300.0
+# obstacle heights (share of leg length) of the toe-clearance tables (Sci Rep 2022), strictly increasing
 clearance_table_height_share:
 - 0.1
 - 0.2
 - 0.3
+# trailing toe clearance at each height of clearance_table_height_share, mm
 trail_clearance_table_mm:
 - 129.0
 - 134.0
 - 149.0
+# lead toe clearance at each height of clearance_table_height_share, mm
 lead_clearance_table_mm:
 - 148.0
 - 169.0
 - 184.0
+# the tables are older adults'; young adults clear somewhat less (BIOMECH.md; share: modelling choice)
 young_adult_clearance_share: 0.85
+# trial-to-trial SD of the toe clearance, mm
 clearance_sd_mm: 8.0
+# the trailing toe clearance is kept within [min, max], mm
 trail_clearance_mm_min: 100.0
+# see trail_clearance_mm_min
 trail_clearance_mm_max: 150.0
+# the lead toe clearance is kept within [min, max], mm
 lead_clearance_mm_min: 100.0
+# see lead_clearance_mm_min
 lead_clearance_mm_max: 200.0
+# trailing clearance change per mm of extra foot-obstacle distance (sign: Chou & Draganich 1998; magnitude:
+# modelling choice)
 trail_clearance_per_distance_mm_per_mm: 0.1
+# level-walking minimum toe clearance (Moosabhoy & Gard 2006), the target of the non-crossing steps
 level_min_toe_clearance_mm: 19.0
+# timing keyframes as shares of the swing: the knee-flexion peak of level walking (Perry & Burnfield 2010) and
+# of the crossing swings (modelling choice), which starts the ankle's held swing value in level steps and sets
+# the malleolus height peak of level steps; the thigh-flexion peak, where the ankle's held value ends
 level_knee_peak_share: 0.33
+# thigh-flexion peak of level steps, share of the swing
 level_thigh_peak_share: 0.65
+# knee-flexion peak of the trailing crossing swing, share of the swing
 trail_knee_peak_share: 0.42
+# thigh-flexion peak of the trailing crossing swing, share of the swing
 trail_thigh_peak_share: 0.65
+# knee-flexion peak of the lead crossing swing, share of the swing
 lead_knee_peak_share: 0.45
+# thigh-flexion peak of the lead crossing swing, share of the swing
 lead_thigh_peak_share: 0.65
+# keyframe jitter, trial to trial (modelling choice)
 keyframe_share_sd: 0.02
+# ankle dorsiflexion (+) held in swing: level steps neutral from mid-swing on (Perry & Burnfield 2010);
+# crossing swings dorsiflex to about 10-20 deg (Perry & Burnfield 2010 level peak ~10 deg; crossing studies
+# report more; mid-band value, see the generator docstring), reached by dorsiflexed_by_share
 swing_ankle_deg: 0.0
+# ankle dorsiflexion held in crossing swings, degrees (see swing_ankle_deg)
 crossing_ankle_deg: 15.0
+# the swing's ankle value is reached by this share of the swing
 dorsiflexed_by_share: 0.3
+# the malleolus height of a crossing swing peaks when the foot's middle is over this share of the obstacle's
+# length, kept within [ankle_peak_share_min, ankle_peak_share_max] of the swing; the solved peak is searched
+# up to ankle_peak_above_max_mm above the obstacle (modelling choices)
 ankle_peak_over_obstacle_share: 0.5
+# see ankle_peak_over_obstacle_share
 ankle_peak_share_min: 0.2
+# see ankle_peak_over_obstacle_share
 ankle_peak_share_max: 0.7
+# see ankle_peak_over_obstacle_share, mm
 ankle_peak_above_max_mm: 500.0
+# a crossing foot has made this share of its forward travel by mid-swing (hip-led, ahead of the body when it
+# passes the obstacle; modelling choice)
 crossing_travel_share_at_mid_swing: 0.6
+# hip and knee are the path's inverse kinematics between these shares of the swing, C2 joint-space quintics
+# from the toe-off stance state and to the landing stance state outside (modelling choice)
 ik_start_share_of_swing: 0.15
+# see ik_start_share_of_swing
 ik_end_share_of_swing: 0.8
+# the trailing crossing swing follows real joint curves: thigh and knee over the swing (toe-off to landing)
+# are the mean Xu 2025 crossing curves (Huang et al. 2025, arXiv 2504.19149; subjects AB01-AB06, both limbs
+# pooled, hip minimum to knee minimum, resampled to shares of the swing) at the knots crossing_template_knots
+# (11, step 0.1), per obstacle height crossing_template_heights_mm (linear in between); thigh as flexion
+# gained since the swing's start (Xu's hip angle is relative to the pelvis)
 crossing_template_heights_mm:
 - 150.0
 - 225.0
 - 300.0
+# mean Xu 2025 trailing crossing knee at the knots, 150 mm obstacle, degrees
 crossing_knee_deg_h150:
 - 18.8
 - 32.3
@@ -113,6 +211,7 @@ crossing_knee_deg_h150:
 - 57.8
 - 27.5
 - 9.3
+# mean Xu 2025 trailing crossing knee at the knots, 225 mm obstacle, degrees
 crossing_knee_deg_h225:
 - 18.5
 - 32.3
@@ -125,6 +224,7 @@ crossing_knee_deg_h225:
 - 64.9
 - 31.9
 - 10.5
+# mean Xu 2025 trailing crossing knee at the knots, 300 mm obstacle, degrees
 crossing_knee_deg_h300:
 - 17.8
 - 32.1
@@ -137,6 +237,8 @@ crossing_knee_deg_h300:
 - 66.2
 - 32.0
 - 10.7
+# mean Xu 2025 trailing crossing thigh flexion gained since the swing's start at the knots, 150 mm obstacle,
+# degrees
 crossing_thigh_gain_deg_h150:
 - 0.0
 - 3.1
@@ -149,6 +251,7 @@ crossing_thigh_gain_deg_h150:
 - 54.7
 - 44.7
 - 34.9
+# as crossing_thigh_gain_deg_h150, 225 mm obstacle, degrees
 crossing_thigh_gain_deg_h225:
 - 0.0
 - 3.7
@@ -161,6 +264,7 @@ crossing_thigh_gain_deg_h225:
 - 59.3
 - 47.2
 - 35.0
+# as crossing_thigh_gain_deg_h150, 300 mm obstacle, degrees
 crossing_thigh_gain_deg_h300:
 - 0.0
 - 4.1
@@ -173,18 +277,42 @@ crossing_thigh_gain_deg_h300:
 - 61.8
 - 47.5
 - 34.2
+# trial-to-trial variation of the trailing swing (calibrated on the same subjects' between-trial SD envelopes,
+# see the generator docstring): relative SD of the knee's and the thigh's excursion from the template's end-
+# to-end blend, and SD of a timing shift (share of the swing, peaks move by it)
 crossing_knee_gain_sd: 0.07
+# see crossing_knee_gain_sd: the thigh's relative SD
 crossing_thigh_gain_sd: 0.13
+# the trailing swing's gains also grow with the foot-obstacle distance (sign: Chou & Draganich 1998;
+# magnitude: modelling choice, per mm from the middle of the configured distance range); with the residual SDs
+# above the trailing gains' total spread is about 0.10 (knee) and 0.15 (thigh)
 trail_gain_per_distance_per_mm: 0.0012
+# SD of the trailing swing's timing shift, share of the swing (see crossing_knee_gain_sd)
 crossing_timing_sd_share: 0.025
+# the template joins the stance states at toe-off and landing by C2 quintics over this share of the swing at
+# each end (modelling choice)
 crossing_blend_share_of_swing: 0.05
+# the stance states at toe-off and landing differ from the template's ends: each difference fades out over
+# this share of the swing from its end (modelling choice)
 crossing_end_share_of_swing: 0.2
+# latest share of the template at which a swing may take it up (the toe-off knee flexion decides; modelling
+# choice)
 crossing_toe_off_share_max: 0.3
+# heel rise (terminal stance + pre-swing) as share of the cycle (Perry & Burnfield 2010: 31 -> 62 %)
 heel_rise_share_of_cycle: 0.31
+# foot pitch at toe-off (heel raised about the toe during pre-swing; negative = heel up)
 toe_off_foot_pitch_deg: -55.0
+# knee flexion of the straight stance leg: the Xu 2025 crossings' knee at heel strike (mean 9.3-10.7 deg at
+# 150-300 mm, AB01-AB06; see the generator docstring)
 stance_knee_min_deg: 10.0
+# loading-response knee flexion after each landing (Perry & Burnfield 2010: about 15-20 deg)
 loading_knee_flexion_deg: 15.0
+# share of the gait cycle over which the loading-response knee flexion comes and goes
 loading_share_of_cycle: 0.35
+# the pelvis path is smoothed over this window, s
 pelvis_smoothing_s: 0.04
+# the pelvis passes from the stance leg's height to the landing leg's over this last share of a swing
+# (modelling choice: the body stays up while the foot crosses, then lowers onto the landing leg)
 support_transfer_share_of_swing: 0.3
+# time step of the internal simulation grid (markers and IMU are sampled from it)
 sim_dt_s: 0.001
