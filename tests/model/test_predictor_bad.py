@@ -70,6 +70,15 @@ def test_saved_model_round_trips_with_checksum_and_ranges(predictor, saved, tria
     np.testing.assert_array_equal(a[1], b[1])
 
 
+def test_two_saves_of_one_model_are_the_same_bytes_whatever_the_file_name(predictor, tmp_path):
+    """torch names a zip archive's folder after the file written; saving through a buffer keeps the name out,
+    so a rerun's model.pt (written under a temporary name with a process id) equals the first run's."""
+    a, b = tmp_path / "model.tmp123" / "model.pt", tmp_path / "other.tmp456.pt"
+    predictor.save(a)
+    predictor.save(b)
+    assert a.read_bytes() == b.read_bytes()
+
+
 # ----------------------------------------------------------------------------------- 5: the weights
 def test_case5_nan_weights_are_refused_even_with_a_valid_checksum(saved):
     def nan(body):

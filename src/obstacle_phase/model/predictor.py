@@ -11,6 +11,7 @@ sha256 checksum of all of it (:func:`model_checksum`, verified on loading); it i
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import logging
 import warnings
@@ -89,7 +90,11 @@ class Predictor:
     def save(self, path: Path | str) -> None:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        torch.save(self._body(), path)
+        # through a buffer: torch names the archive's folder after the file it writes to (a temporary path
+        # in the workflow, with a process id), which made two saves of the same model differ in bytes
+        buf = io.BytesIO()
+        torch.save(self._body(), buf)
+        path.write_bytes(buf.getvalue())
 
     @classmethod
     def load(cls, path: Path | str) -> Predictor:
