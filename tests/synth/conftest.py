@@ -3,18 +3,9 @@
 import dataclasses
 
 import pytest
+from synth_trials import make_trials
 
-from obstacle_phase.config import DataConfig
-from obstacle_phase.rng import stage_rng
-from obstacle_phase.synth import generate_trial
 from obstacle_phase.synth.config import SynthConfig
-from obstacle_phase.synth.dataset import trial_name
-
-
-def make_trials(cfg, seed=0, subjects=None):
-    subjects = subjects or DataConfig().subjects
-    return [generate_trial(s, trial_name(i), cfg, stage_rng(seed, "synth", s.id, i))
-            for s in subjects for i in range(cfg.trials_per_subject)]
 
 
 @pytest.fixture(scope="session")

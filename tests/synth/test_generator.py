@@ -5,7 +5,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from conftest import make_trials
+from synth_trials import make_trials
 
 from obstacle_phase.config import ConfigError, SubjectConfig
 from obstacle_phase.io.recording import MARKERS
