@@ -138,7 +138,7 @@ def validate(obj: Any, section: str) -> None:
         if not any(k in meta for k in _RULES) and tp not in (float, bool, int, str) and not _optional(tp):
             continue
         v = getattr(obj, f.name)
-        choices, _ = option_enum(field_types(cls).get(f.name))
+        choices, _ = option_enum(tp)
         if choices is not None:
             v = [_to_member(choices, x) for x in v] if isinstance(v, (list, tuple)) else _to_member(choices, v)
             setattr(obj, f.name, v)
@@ -198,7 +198,7 @@ def type_expectation(tp: Any, meta: dict) -> str:
     if choices is not None:
         return expectation({**meta, "in": tuple(m.value for m in choices)}, is_list)
     args = [a for a in typing.get_args(tp) if a is not type(None)]
-    optional = typing.get_origin(tp) in (typing.Union, types.UnionType) and type(None) in typing.get_args(tp)
+    optional = _optional(tp)
     item = args[0] if (is_list or optional) and args else tp
     kind = _KINDS.get(item, "a value")
     text = expectation(meta, is_list)

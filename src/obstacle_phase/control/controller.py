@@ -382,10 +382,8 @@ class CrossingController:
         return False
 
     def _to_stance(self) -> None:
-        self.state = STANCE
         self._level.reset()
-        self._progress = 0.0
-        self._set_point = self.config.stance_knee_deg
+        self._end_crossing()
 
     def _end_crossing(self) -> None:
         """Back to stance after a crossing. The level estimator was reset at the entry, and the crossing
