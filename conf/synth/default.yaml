@@ -289,6 +289,11 @@ crossing_thigh_gain_sd: 0.13
 trail_gain_per_distance_per_mm: 0.0012
 # SD of the trailing swing's timing shift, share of the swing (see crossing_knee_gain_sd)
 crossing_timing_sd_share: 0.025
+# mean of the crossing swings' timing shift, share of the swing (negative: peaks later). The real swings' per-
+# trial peaks come later than their mean curve's (median thigh peak 0.65-0.68 of the swing, mean curve
+# 0.63-0.67, Xu 2025 AB01-AB06) and the synthetic segment starts at the thigh minimum, 10-15 ms after toe-off:
+# unshifted, the synthetic peaks came 0.01-0.03 early
+crossing_timing_shift_mean_share: -0.015
 # the template joins the stance states at toe-off and landing by C2 quintics over this share of the swing at
 # each end (modelling choice)
 crossing_blend_share_of_swing: 0.05

@@ -45,6 +45,11 @@ EARLY_SHARE = 0.10
 RMSE_TARGET_DEG = {"knee": 5.0, "thigh": 4.0}
 PEAK_SHARE_TOL = 0.03
 SD_RATIO_RANGE = (0.7, 1.4)
+#: synthetic trials per subject and height. With 12 (24 per height) the median knee peak of the synthetic
+#: sample had a sampling SD of about 1.8 deg (knee peak SD ~7 deg), a third of its 5 deg tolerance: at 225 mm
+#: it drew +5.8 deg where 120 trials per height give +1.1 (docs/realism.md). 60 (120 per height, the real
+#: calibration sample is 225 per height) brings that SD below 1 deg.
+SYNTH_TRIALS_PER_SUBJECT = 60
 REAL_POPULATION = ("Xu 2025 crossings at this height, both limbs pooled (Xu does not label roles and its "
                    "knee-peak timing does not separate two groups; the Awinda laps' role labels are not used)")
 
@@ -143,7 +148,7 @@ def compare(real: dict, synth: dict) -> list[dict]:
                          "target": f"|synthetic - real| <= {tol:g}", "holds": abs(sp - rp) <= tol})
         rows.append({"joint": joint, "measure": "peak_share", "real": rt, "synthetic": st, "value": st - rt,
                      "target": f"|synthetic - real| <= {PEAK_SHARE_TOL:g}",
-                     "holds": abs(st - rt) <= PEAK_SHARE_TOL})
+                     "holds": abs(st - rt) <= PEAK_SHARE_TOL + 1e-9})  # shares on a 0.01 grid
         rsd, ssd = _sd_envelope(r, joint), _sd_envelope(s, joint)
         ratio = ssd / rsd
         lo, hi = SD_RATIO_RANGE
@@ -166,7 +171,7 @@ def subject_groups(subjects: Sequence[str]) -> dict[str, list[str]]:
 
 
 def realism_table(xu: pd.DataFrame, cfg: SynthConfig, subjects: Sequence, seed: int,
-                  n_per_subject: int = 12, heights_mm: Sequence[int] = HEIGHTS_MM,
+                  n_per_subject: int = SYNTH_TRIALS_PER_SUBJECT, heights_mm: Sequence[int] = HEIGHTS_MM,
                   progress=None) -> tuple[pd.DataFrame, dict]:
     """The realism table (:data:`TABLE_COLUMNS`) and the curves behind it (``{height: {"real": {group: ...},
     "synthetic": {role: ...}}}``) for the figure."""

@@ -345,6 +345,12 @@ class SynthConfig:
     crossing_timing_sd_share: float = param(
         0.025, ge=0.0, le=1e6,
         doc="SD of the trailing swing's timing shift, share of the swing (see crossing_knee_gain_sd)")
+    crossing_timing_shift_mean_share: float = param(
+        -0.015, ge=-0.1, le=0.1,
+        doc="mean of the crossing swings' timing shift, share of the swing (negative: peaks later). The real "
+            "swings' per-trial peaks come later than their mean curve's (median thigh peak 0.65-0.68 of the "
+            "swing, mean curve 0.63-0.67, Xu 2025 AB01-AB06) and the synthetic segment starts at the thigh "
+            "minimum, 10-15 ms after toe-off: unshifted, the synthetic peaks came 0.01-0.03 early")
     crossing_blend_share_of_swing: float = param(
         0.05, gt=0.0, lt=0.5,
         doc="the template joins the stance states at toe-off and landing by C2 quintics over this share of "

@@ -93,7 +93,8 @@ Published values and what each is used for
   118.1 / 127.1 deg at 150 / 225 / 300 mm, at 0.50 of the swing), ``crossing_thigh_gain_deg_h*`` the mean
   hip flexion gained since the swing's start (peaks 59.6 / 66.2 / 72.8 deg at 0.65-0.70); the gain SDs
   (knee 0.07 + distance, thigh 0.13 + distance) and the timing SD (0.025 of the swing, the real knee-peak
-  timing SD 0.023-0.034) give between-trial SD envelopes 0.8-1.0 x the real ones (knee 7.3 / 7.8 / 8.4 deg,
+  timing SD 0.023-0.034; mean shift ``crossing_timing_shift_mean_share`` -0.015: the real per-trial median
+  peaks, knee 0.51-0.52, thigh 0.65-0.68 of the swing, come later than the mean curves') give between-trial SD envelopes 0.8-1.0 x the real ones (knee 7.3 / 7.8 / 8.4 deg,
   thigh minus its trial mean 3.0 / 4.1 / 5.1 deg); ``stance_knee_min_deg`` = 10: the real knee flexion at
   heel strike (mean 9.3 / 10.5 / 10.7 deg). Measured against them: ``obstacle_phase.sim.realism``
   (``results/tables/realism.csv``). Huang et al. also report that the swing lengthens with height.
@@ -401,7 +402,8 @@ def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body) -> d
                 sw.knee_gain = max(0.5, 1.0 + d_gain + cfg.crossing_knee_gain_sd * zk)
                 sw.thigh_gain = max(0.5, 1.0 + d_gain + cfg.crossing_thigh_gain_sd * zt)
                 # |shift| < 0.25 keeps the warped time monotone (see _crossing_joint_curves)
-                sw.timing_shift = float(np.clip(cfg.crossing_timing_sd_share * zs, -0.15, 0.15))
+                sw.timing_shift = float(np.clip(cfg.crossing_timing_shift_mean_share
+                                                   + cfg.crossing_timing_sd_share * zs, -0.15, 0.15))
             out.append(sw)
             t_prev = t_land
         return out, t_prev
