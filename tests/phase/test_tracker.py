@@ -125,3 +125,41 @@ def test_update_never_raises_never_returns_nan_and_holds_on_bad_samples(trk, str
         elif out.onset and last.onset and out.swing_index == last.swing_index:
             assert out.progress >= last.progress
         last = out
+
+
+def test_the_occupied_ranges_drop_no_mass_the_full_grid_would_keep():
+    # each update visits only each row's occupied cells; the same update over every cell of the grid (ranges
+    # set to the whole row) must give the same belief, reservoir and output, at every update of a noisy swing
+    from obstacle_phase.phase import tracker as T
+
+    tr = ProgressTracker(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE,
+                         expected_swing_s=PROF.duration_s)
+    seen = []
+
+    def checked(bel, lo, hi, res, *rest):
+        full = [bel.copy(), np.zeros_like(lo), np.full_like(hi, bel.shape[2] - 1), res.copy()]
+        extra = [a.copy() if isinstance(a, np.ndarray) else a for a in rest]
+        ok_full = T._step_kernel(*full, *extra)
+        ok = T._step_kernel(bel, lo, hi, res, *rest)
+        out, out_full = rest[17], extra[17]
+        assert ok == ok_full
+        np.testing.assert_allclose(bel, full[0], rtol=1e-9, atol=1e-15)
+        np.testing.assert_allclose(res, full[3], rtol=1e-9, atol=1e-15)
+        np.testing.assert_allclose(out, out_full, rtol=1e-9, atol=1e-12)
+        inside = np.zeros(bel.shape, dtype=bool)
+        for si, ri in np.ndindex(lo.shape):
+            inside[si, ri, lo[si, ri]:hi[si, ri] + 1] = True
+        assert not np.any(bel[~inside]), "mass outside the occupied ranges"
+        seen.append(int(inside.sum()))
+        return ok
+
+    rng = np.random.default_rng(5)
+    t, y, _ = P.stream(PROF, sigma_deg=1.0, rng=rng)
+    orig = T._step
+    T._step_kernel, T._step = orig, checked
+    try:
+        run_stream(tr, t, y)
+    finally:
+        T._step = orig
+        del T._step_kernel
+    assert len(seen) > 100 and min(seen) < tr._bel.size / 4  # the check ran, and the ranges do prune

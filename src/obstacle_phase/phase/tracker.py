@@ -42,7 +42,9 @@ minimum, the peak), where a single match cannot tell progress, are bridged by a 
   swing), so samples closer than ``tracker_model_corr_s`` do not count as independent evidence against it
   (the belief then does not grow more confident with the rate alone). A share
   ``tracker_outlier_share`` of uniform likelihood keeps a surprising sample from emptying the grid;
-  hypotheses whose weight falls below 1e-12 are dropped (no work is spent on them).
+  hypotheses (and the reservoir) whose weight falls below 1e-12 are dropped. Each (amplitude, rate) row
+  keeps the range of progress cells it occupies, and the prediction and the measurement visit only those
+  (about 900 of the 12155 cells in a swing at the defaults), in one compiled call per update.
 - **Output.** Progress = the ``tracker_quantile`` quantile of the posterior progress given the swing started
   (0: the posterior mean), clipped to [0, 1] and never below the previous update's within a swing (never a
   jump backwards); knee command = the reference knee at that progress.
@@ -68,43 +70,97 @@ __all__ = ["ProgressTracker"]
 
 
 @nb.njit(cache=True, nogil=True)
-def _predict(bel, tmp, rates, dt, step, q_p, mix):
-    """Constant-rate prediction of the (S, R, P) belief over dt seconds, in place (``tmp``: (P,) scratch)."""
-    n_s, n_r, n_p = bel.shape
+def _leak(bel, lo, hi, res, entry, share):
+    """Move ``share`` of the reservoir (the swing has not started, mass ``res[0]``) into cell 0 of every row
+    with the prior weights ``entry`` (S, R); rows' occupied ranges ``lo``/``hi`` (S, R) now start at 0."""
+    moved = res[0] * share
+    if not moved > 0.0:
+        return
+    res[0] -= moved
+    n_s, n_r, _ = bel.shape
     for si in range(n_s):
         for ri in range(n_r):
+            bel[si, ri, 0] += moved * entry[si, ri]
+            lo[si, ri] = 0
+            hi[si, ri] = max(hi[si, ri], 0)
+
+
+@nb.njit(cache=True, nogil=True)
+def _predict(bel, lo, hi, tmp, nlo, nhi, rates, dt, step, q_p, mix):
+    """Constant-rate prediction of the (S, R, P) belief over dt seconds, in place, visiting only each row's
+    occupied range ``lo[s, r]..hi[s, r]`` (empty: lo > hi; every cell outside it is 0). ``tmp``: (P,)
+    scratch; ``nlo``/``nhi``: (R,) scratch."""
+    n_s, n_r, n_p = bel.shape
+    last = n_p - 1
+    for si in range(n_s):
+        for ri in range(n_r):
+            a0 = lo[si, ri]
+            a1 = hi[si, ri]
+            if a1 < a0:
+                continue
             row = bel[si, ri]
             shift = rates[ri] * dt / step
             k = math.floor(shift)
             f = shift - k
-            for j in range(n_p):
+            d0 = min(a0 + k, last)
+            d1 = min(a1 + k + 1, last)
+            for j in range(d0, d1 + 1):
                 tmp[j] = 0.0
-            for j in range(n_p):
+            for j in range(a0, a1 + 1):
                 w = row[j]
                 if w == 0.0:
                     continue
+                row[j] = 0.0
                 a = j + k
-                if a >= n_p - 1:
-                    tmp[n_p - 1] += w
+                if a >= last:
+                    tmp[last] += w
                 else:
                     tmp[a] += w * (1.0 - f)
                     tmp[a + 1] += w * f
-            # random walk on p: one step of a [q, 1 - 2q, q] kernel, mass kept at the ends
             if q_p > 0.0:
-                prev = tmp[0]
-                row[0] = (1.0 - q_p) * tmp[0] + q_p * tmp[1]
-                for j in range(1, n_p - 1):
-                    cur = tmp[j]
-                    row[j] = q_p * prev + (1.0 - 2.0 * q_p) * cur + q_p * tmp[j + 1]
-                    prev = cur
-                row[n_p - 1] = q_p * prev + (1.0 - q_p) * tmp[n_p - 1]
+                # random walk on p: one step of a [q, 1 - 2q, q] kernel, mass kept at the ends
+                e0 = max(d0 - 1, 0)
+                e1 = min(d1 + 1, last)
+                for j in range(e0, e1 + 1):
+                    c = tmp[j] if j >= d0 and j <= d1 else 0.0
+                    left = tmp[j - 1] if j - 1 >= d0 and j - 1 <= d1 else 0.0
+                    right = tmp[j + 1] if j + 1 >= d0 and j + 1 <= d1 else 0.0
+                    if j == 0:
+                        row[j] = (1.0 - q_p) * c + q_p * right
+                    elif j == last:
+                        row[j] = q_p * left + (1.0 - q_p) * c
+                    else:
+                        row[j] = q_p * left + (1.0 - 2.0 * q_p) * c + q_p * right
+                lo[si, ri] = e0
+                hi[si, ri] = e1
             else:
-                for j in range(n_p):
+                for j in range(d0, d1 + 1):
                     row[j] = tmp[j]
+                lo[si, ri] = d0
+                hi[si, ri] = d1
     if mix > 0.0 and n_r > 1:
-        # random walk on log rate: a share mix of each row moves to each neighbour (kept at the ends)
+        # random walk on log rate: a share mix of each row moves to each neighbour (kept at the ends), over
+        # the columns any row of the amplitude occupies; each row's range grows to its neighbours'
         for si in range(n_s):
-            for j in range(n_p):
+            c0 = n_p
+            c1 = -1
+            for ri in range(n_r):
+                if hi[si, ri] >= lo[si, ri]:
+                    c0 = min(c0, lo[si, ri])
+                    c1 = max(c1, hi[si, ri])
+                b0 = lo[si, ri]
+                b1 = hi[si, ri]
+                if ri > 0:
+                    b0 = min(b0, lo[si, ri - 1])
+                    b1 = max(b1, hi[si, ri - 1])
+                if ri < n_r - 1:
+                    b0 = min(b0, lo[si, ri + 1])
+                    b1 = max(b1, hi[si, ri + 1])
+                nlo[ri] = b0
+                nhi[ri] = b1
+            if c1 < c0:
+                continue
+            for j in range(c0, c1 + 1):
                 prev = bel[si, 0, j]
                 first = (1.0 - mix) * prev + mix * bel[si, 1, j]
                 for ri in range(1, n_r - 1):
@@ -113,27 +169,18 @@ def _predict(bel, tmp, rates, dt, step, q_p, mix):
                     prev = cur
                 bel[si, n_r - 1, j] = mix * prev + (1.0 - mix) * bel[si, n_r - 1, j]
                 bel[si, 0, j] = first
+            for ri in range(n_r):
+                lo[si, ri] = nlo[ri]
+                hi[si, ri] = nhi[ri]
 
 
 @nb.njit(cache=True, nogil=True)
-def _leak(bel, res, entry, share):
-    """Move ``share`` of the reservoir (the swing has not started, mass ``res[0]``) into cell 0 with the prior
-    weights ``entry`` (S, R); returns nothing, updates ``res`` in place."""
-    if share <= 0.0:
-        return
-    moved = res[0] * share
-    res[0] -= moved
-    n_s, n_r, _ = bel.shape
-    for si in range(n_s):
-        for ri in range(n_r):
-            bel[si, ri, 0] += moved * entry[si, ri]
-
-
-@nb.njit(cache=True, nogil=True)
-def _measure(bel, res, h_rel, var_model, amps, v_rel, var_noise, outlier, out, marg, quantile, model_scale):
-    """Multiply the belief and the reservoir by the likelihood of a sample ``v_rel = v - v0`` and normalise.
-    ``out`` gets (posterior mean cell given the swing started, probability it started); returns False when
-    the belief is empty."""
+def _measure(bel, lo, hi, res, h_rel, var_model, amps, v_rel, var_noise, outlier, out, marg, quantile,
+             model_scale):
+    """Multiply the belief and the reservoir by the likelihood of a sample ``v_rel = v - v0`` and normalise,
+    over the occupied ranges (which shrink to the cells kept). ``out`` gets (the ``quantile`` quantile of the
+    progress cell given the swing started, or its mean when ``quantile`` is 0; the probability it started);
+    returns False when the belief is empty."""
     n_s, n_r, n_p = bel.shape
     var0 = var_noise + model_scale * var_model[0]
     z0 = v_rel * v_rel / var0
@@ -145,7 +192,13 @@ def _measure(bel, res, h_rel, var_model, amps, v_rel, var_noise, outlier, out, m
         marg[j] = 0.0
     for si in range(n_s):
         s = amps[si]
-        for j in range(n_p):
+        c0 = n_p
+        c1 = -1
+        for ri in range(n_r):
+            if hi[si, ri] >= lo[si, ri]:
+                c0 = min(c0, lo[si, ri])
+                c1 = max(c1, hi[si, ri])
+        for j in range(c0, c1 + 1):
             col = 0.0
             for ri in range(n_r):
                 col += bel[si, ri, j]
@@ -167,11 +220,25 @@ def _measure(bel, res, h_rel, var_model, amps, v_rel, var_noise, outlier, out, m
     inv = 1.0 / grand
     for si in range(n_s):
         for ri in range(n_r):
-            for j in range(n_p):
-                w = bel[si, ri, j] * inv
+            a0 = lo[si, ri]
+            a1 = hi[si, ri]
+            k0 = n_p
+            k1 = -1
+            row = bel[si, ri]
+            for j in range(a0, a1 + 1):
+                w = row[j] * inv
                 # hypotheses below 1e-12 are dropped (they cost an exp per sample and can never matter)
-                bel[si, ri, j] = w if w > 1e-12 else 0.0
-    res[0] = r0 * inv
+                if w > 1e-12:
+                    row[j] = w
+                    if k0 == n_p:
+                        k0 = j
+                    k1 = j
+                else:
+                    row[j] = 0.0
+            lo[si, ri] = k0
+            hi[si, ri] = k1
+    r = r0 * inv
+    res[0] = r if r > 1e-12 else 0.0  # the reservoir is dropped below the same weight as a cell
     out[0] = mean / total if total > 0.0 else 0.0
     if quantile > 0.0 and total > 0.0:
         # the quantile of the progress marginal (given the swing started), linear within a cell
@@ -185,6 +252,19 @@ def _measure(bel, res, h_rel, var_model, amps, v_rel, var_noise, outlier, out, m
             acc += w
     out[1] = total * inv
     return True
+
+
+@nb.njit(cache=True, nogil=True)
+def _step(bel, lo, hi, res, tmp, nlo, nhi, entry, rates, h_rel, var_model, amps, dt, step, share, q_p, mix,
+          v_rel, var_noise, outlier, out, marg, quantile, model_scale):
+    """One update in one compiled call: what leaves the reservoir over dt (``share`` of it) enters half
+    before the constant-rate prediction and half after it, then the sample's likelihood (:func:`_measure`)."""
+    if dt > 0.0:
+        _leak(bel, lo, hi, res, entry, 0.5 * share)
+        _predict(bel, lo, hi, tmp, nlo, nhi, rates, dt, step, q_p, mix)
+        _leak(bel, lo, hi, res, entry, 0.5 * share / (1.0 - 0.5 * share))
+    return _measure(bel, lo, hi, res, h_rel, var_model, amps, v_rel, var_noise, outlier, out, marg, quantile,
+                    model_scale)
 
 
 def _interp_ref(ref: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -249,6 +329,11 @@ class ProgressTracker:
         ap = np.exp(-0.5 * ((self._amps - 1.0) / float(c.tracker_amplitude_prior_sd)) ** 2)
         self._amp_prior = ap / ap.sum()
         self._bel = np.zeros((n_s, n_r, n_p))
+        #: each (amplitude, rate) row's occupied progress cells lo..hi (empty: lo > hi); every other cell is 0
+        self._lo = np.full((n_s, n_r), n_p, dtype=np.int64)
+        self._hi = np.full((n_s, n_r), -1, dtype=np.int64)
+        self._nlo = np.zeros(n_r, dtype=np.int64)
+        self._nhi = np.zeros(n_r, dtype=np.int64)
         self._tmp = np.zeros(n_p)
         self._q_p_per_s = (float(c.tracker_progress_diffusion_per_sqrt_s) / step) ** 2 / 2.0
         self._mix_per_s = (float(c.tracker_rate_diffusion_per_sqrt_s) / self._log_step) ** 2 / 2.0
@@ -320,24 +405,23 @@ class ProgressTracker:
     def _to_reservoir(self, t: float, v: float) -> None:
         """A new minimum: the swing, if it starts, starts here; every hypothesis back in the reservoir."""
         self._bel[:] = 0.0
+        self._lo[:] = self._bel.shape[2]
+        self._hi[:] = -1
         self._res[0] = 1.0
         self._buf.start(t, v)
         self._v0 = self._onset.level_deg + self._v0_shift * self._onset.noise_sigma_deg()
 
     def _filter(self, dt: float, v: float) -> bool:
-        if dt > 0.0:
-            # what leaves the reservoir over dt started on average mid-interval: half of it enters before
-            # the move (and so travels r dt), half after (at p = 0); all after would lag a low rate by dt / 2
-            share = 1.0 - math.exp(-self._hazard * dt)
-            _leak(self._bel, self._res, self._entry, 0.5 * share)
-            _predict(self._bel, self._tmp, self._rates, dt, self._step, min(self._q_p_per_s * dt, 0.25),
-                     min(self._mix_per_s * dt, 0.25))
-            _leak(self._bel, self._res, self._entry, 0.5 * share / (1.0 - 0.5 * share))
+        # what leaves the reservoir over dt started on average mid-interval: half of it enters before the move
+        # (and so travels r dt), half after (at p = 0); all after would lag a low rate by dt / 2
+        share = 1.0 - math.exp(-self._hazard * dt) if dt > 0.0 else 0.0
         sig = self._onset.noise_sigma_deg()
         var_noise = max(sig * sig, 1e-6)
         scale = max(1.0, self._model_corr_s / dt) if dt > 0.0 else 1.0
-        return _measure(self._bel, self._res, self._h_rel, self._var_model, self._amps, v - self._v0, var_noise,
-                        self._outlier, self._out, self._marg, self._quantile, scale)
+        return _step(self._bel, self._lo, self._hi, self._res, self._tmp, self._nlo, self._nhi, self._entry,
+                     self._rates, self._h_rel, self._var_model, self._amps, dt, self._step, share,
+                     min(self._q_p_per_s * dt, 0.25), min(self._mix_per_s * dt, 0.25), v - self._v0, var_noise,
+                     self._outlier, self._out, self._marg, self._quantile, scale)
 
     def _pre_onset(self, t: float, v: float, prev_t: float) -> Estimate:
         code = self._onset.step(t, v)
