@@ -19,8 +19,11 @@ Two regimes, both backends alike:
   before, not on the backend). ``benchmarks/controller_latency.py --torch-model`` measures both inside the
   controller, between estimator steps, as deployed.
 
-Then the breakdown of one onnxruntime call (input checks, ``run_with_iobinding``, output and knee adjustment)
-and of one torch call (the same checks and adjustment, the module's forward), warm.
+Then the breakdown of one onnxruntime call (input checks written into the bound buffers, ``run_with_iobinding``,
+output and knee adjustment) and of one torch call (the same checks and adjustment,
+:class:`obstacle_phase.model.single.OneCrossing`, then the module's forward on tensors sharing the buffers),
+warm, and for comparison the general path's checks and adjustment (what a batch goes through, and what a single
+call went through before the one-crossing path).
 
 Thread CPU time is the call's own work (one thread each); the wall clock adds every preemption on a loaded
 machine. The last line is exactly ``predict_latency torch_p50_us=<a> onnx_p50_us=<b> speedup_p50=<a/b>
@@ -77,26 +80,30 @@ def _breakdown(pt, ox, calls) -> dict:
 
     c = calls[0]
     a, p, leg, _ = prepare_inputs(ox.ankle_length, ox.pre_length, *c[:3], ranges=ox.input_ranges)
-    sess, binding, _, out = ox._one
+    sess, binding, one = ox._one
+    _, tensors = pt._one or pt._bind_one()
     blend = ox.model_cfg["knee_blend_fraction"]
-    y = out.astype(np.float64)
-    ta, tp, tl = torch.from_numpy(a), torch.from_numpy(p), torch.from_numpy(leg)
+    one.fill(*c[:3])
+    sess.run_with_iobinding(binding)
+    y = one.out.copy()
 
     def fwd():
         with torch.inference_mode():
-            pt.net(ta, tp, tl).numpy()
+            pt.net(*tensors).numpy()
 
     return {
-        "input checks (prepare_inputs, both backends)": _p50_us(
-            lambda: prepare_inputs(ox.ankle_length, ox.pre_length, *c[:3], ranges=ox.input_ranges)),
-        "knee adjustment (finish_prediction, both)": _p50_us(lambda: finish_prediction(y, c[3], True, blend, True)),
+        "checks into the bound buffers (OneCrossing.fill, both)": _p50_us(lambda: one.fill(*c[:3])),
+        "knee adjustment, float64 out (OneCrossing.finish, both)": _p50_us(lambda: one.finish(y, c[3])),
         "onnxruntime run_with_iobinding (batch of 1)": _p50_us(lambda: sess.run_with_iobinding(binding)),
-        "onnxruntime session.run, dynamic batch graph": _p50_us(
-            lambda: ox.session.run(None, dict(zip(("ankle_height_mm", "pre_thigh_deg", "leg_length_mm"),
-                                                  (a, p, leg), strict=True)))),
         "torch forward (inference_mode)": _p50_us(fwd),
         "onnx predict, whole call": _p50_us(lambda: ox.predict(*c[:3], onset_knee_deg=c[3])),
         "torch predict, whole call": _p50_us(lambda: pt.predict(*c[:3], onset_knee_deg=c[3])),
+        "(general path: prepare_inputs, batches)": _p50_us(
+            lambda: prepare_inputs(ox.ankle_length, ox.pre_length, *c[:3], ranges=ox.input_ranges)),
+        "(general path: finish_prediction, batches)": _p50_us(lambda: finish_prediction(y, c[3], True, blend, True)),
+        "(onnxruntime session.run, dynamic batch graph)": _p50_us(
+            lambda: ox.session.run(None, dict(zip(("ankle_height_mm", "pre_thigh_deg", "leg_length_mm"),
+                                                  (a, p, leg), strict=True)))),
     }
 
 
@@ -167,7 +174,7 @@ def main(argv=None) -> int:
               f"{qc[g]['torch'][0] / qc[g]['onnx'][0]:.2f}x")
     print("breakdown, warm thread CPU p50 per call (us):")
     for name, v in parts.items():
-        print(f"  {name:<44} {v:8.1f}")
+        print(f"  {name:<56} {v:8.1f}")
     print(f"load average {os.getloadavg()[0]:.1f}")
     print(f"largest |onnx - torch| over the calls: {worst:.2e} deg")
     w = q["warm"]

@@ -38,7 +38,6 @@ import hashlib
 import json
 import os
 import tempfile
-import threading
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -47,6 +46,7 @@ import numpy as np
 from obstacle_phase.errors import DataError
 from obstacle_phase.model.checks import check_input_ranges
 from obstacle_phase.model.data import finish_prediction, prepare_inputs
+from obstacle_phase.model.single import OneCrossing
 
 FORMAT = "obstacle_phase.onnx/1"
 OPSET = 17
@@ -176,20 +176,20 @@ class OnnxPredictor:
         self.meta = dict(meta)
         self.path = path
         self._one = None  # the batch-of-one session and its bound buffers (the controller's call): load() binds it
-        self._lock = threading.Lock()
 
     def _bind_one(self, threads: int) -> None:
-        """The session for one crossing per call: batch axis fixed to 1, inputs and output bound once to
-        preallocated buffers (``run_with_iobinding``: no feed dict, no output allocation per call)."""
+        """The session for one crossing per call: batch axis fixed to 1, inputs and output bound once to the
+        preallocated buffers of a :class:`~obstacle_phase.model.single.OneCrossing` (``run_with_iobinding``: no
+        feed dict, no output allocation per call; the checks write the inputs straight into the bound
+        buffers)."""
         sess = _session(self.path, threads, batch_one=True)
-        bufs = (np.zeros((1, self.ankle_length), np.float32), np.zeros((1, self.pre_length), np.float32),
-                np.zeros(1, np.float32))
-        out = np.zeros((1, 2, self.out_length), np.float32)
+        one = OneCrossing(self.ankle_length, self.pre_length, self.out_length, self.input_ranges,
+                          self.model_cfg["knee_adjust"], self.model_cfg["knee_blend_fraction"])
         binding = sess.io_binding()
-        for name, buf in zip(INPUT_NAMES, bufs, strict=True):
+        for name, buf in zip(INPUT_NAMES, (one.ankle, one.pre, one.leg), strict=True):
             binding.bind_input(name, "cpu", 0, np.float32, list(buf.shape), buf.ctypes.data)
-        binding.bind_output(OUTPUT_NAME, "cpu", 0, np.float32, list(out.shape), out.ctypes.data)
-        self._one = (sess, binding, bufs, out)
+        binding.bind_output(OUTPUT_NAME, "cpu", 0, np.float32, list(one.out.shape), one.out.ctypes.data)
+        self._one = (sess, binding, one)
 
     @classmethod
     def load(cls, path: Path | str, threads: int = 1) -> OnnxPredictor:
@@ -235,18 +235,17 @@ class OnnxPredictor:
 
     def predict(self, ankle_height_mm, pre_thigh_deg, leg_length_mm, onset_knee_deg=None):
         """As :meth:`obstacle_phase.model.predictor.Predictor.predict`: (thigh_deg, knee_deg), (L,) or (N, L)."""
+        if self._one is not None:
+            sess, binding, one = self._one
+            if one.accepts(ankle_height_mm, pre_thigh_deg, leg_length_mm, onset_knee_deg):
+                with one.lock:  # the bound buffers are shared: one call at a time
+                    if one.fill(ankle_height_mm, pre_thigh_deg, leg_length_mm):
+                        sess.run_with_iobinding(binding)
+                        return one.finish(one.out, onset_knee_deg)
+            # not the one-crossing form, or a value the checks refuse: the general path (its one-line errors)
         a, p, leg, single = prepare_inputs(self.ankle_length, self.pre_length, ankle_height_mm, pre_thigh_deg,
                                            leg_length_mm, where="predict", ranges=self.input_ranges)
-        if a.shape[0] == 1 and self._one is not None:
-            sess, binding, (ba, bp, bl), out = self._one
-            with self._lock:  # the bound buffers are shared: one call at a time
-                ba[...] = a
-                bp[...] = p
-                bl[...] = leg
-                sess.run_with_iobinding(binding)
-                y = out.astype(np.float64)  # a copy: the buffer is overwritten by the next call
-        else:
-            y = self.session.run(None, {INPUT_NAMES[0]: a, INPUT_NAMES[1]: p, INPUT_NAMES[2]: leg})[0]
+        y = self.session.run(None, {INPUT_NAMES[0]: a, INPUT_NAMES[1]: p, INPUT_NAMES[2]: leg})[0]
         return finish_prediction(y, onset_knee_deg, self.model_cfg["knee_adjust"],
                                  self.model_cfg["knee_blend_fraction"], single)
 

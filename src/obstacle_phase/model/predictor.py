@@ -28,6 +28,7 @@ from obstacle_phase.model.data import finish_prediction, prepare_inputs
 from obstacle_phase.model.genome import Genome
 from obstacle_phase.model.genome import from_dict as genome_from_dict
 from obstacle_phase.model.network import Normalisation, PredictionNet, Shapes
+from obstacle_phase.model.single import OneCrossing
 
 FORMAT = "obstacle_phase.model/1"
 #: entries of a saved model; files saved before checksums and input ranges were stored lack the last two
@@ -70,6 +71,7 @@ class Predictor:
         self.model_cfg = model_cfg
         self.meta = dict(meta or {})
         self.input_ranges = check_input_ranges(input_ranges, "predictor")
+        self._one = None  # one crossing per call: OneCrossing buffers and tensors sharing their memory, built lazily
 
     @property
     def genome(self) -> Genome:
@@ -188,6 +190,15 @@ class Predictor:
         -------
         (thigh_deg, knee_deg) : each (L,) or (N, L), deg
         """
+        one = self._one or self._bind_one()
+        ob, (ta, tp, tl) = one
+        if ob.accepts(ankle_height_mm, pre_thigh_deg, leg_length_mm, onset_knee_deg):
+            with ob.lock:  # the buffers behind the input tensors are shared: one call at a time
+                if ob.fill(ankle_height_mm, pre_thigh_deg, leg_length_mm):
+                    with torch.inference_mode():
+                        y = self.net(ta, tp, tl).numpy()
+                    return ob.finish(y, onset_knee_deg)
+            # not the one-crossing form, or a value the checks refuse: the general path (its one-line errors)
         sh = self.shapes
         a, p, leg, single = prepare_inputs(sh.ankle_length, sh.pre_length, ankle_height_mm, pre_thigh_deg,
                                            leg_length_mm, where="predict", ranges=self.input_ranges)
@@ -195,3 +206,12 @@ class Predictor:
             y = self.net(torch.from_numpy(a), torch.from_numpy(p), torch.from_numpy(leg)).numpy()
         return finish_prediction(y, onset_knee_deg, self.model_cfg.knee_adjust,
                                  self.model_cfg.knee_blend_fraction, single)
+
+    def _bind_one(self):
+        """The one-crossing fast path shared with the ONNX backend (:class:`~obstacle_phase.model.single.OneCrossing`):
+        the checks write the inputs into float32 buffers that the input tensors share (``torch.from_numpy``)."""
+        sh = self.shapes
+        ob = OneCrossing(sh.ankle_length, sh.pre_length, sh.out_length, self.input_ranges,
+                         self.model_cfg.knee_adjust, self.model_cfg.knee_blend_fraction)
+        self._one = (ob, (torch.from_numpy(ob.ankle), torch.from_numpy(ob.pre), torch.from_numpy(ob.leg)))
+        return self._one
