@@ -156,6 +156,25 @@ def test_a_bad_sample_never_raises(walk, bad):
         assert math.isfinite(c.knee_set_point_deg) and c.state in ("stance", "level_swing", "crossing", "fault")
 
 
+def test_every_command_field_has_its_type_whatever_the_config_and_sample_types(walk):
+    """Commands are built without conversions per step: the controller keeps its values as float/bool/int, so
+    a config given in ints and samples given as numpy scalars or ints still give float set points and times."""
+    w, truths, ds = walk
+    cfg = ControllerConfig(stance_knee_deg=5, safe_knee_deg=10)
+    ctl = CrossingController(OraclePredictor(ds), cfg)
+    n = int(np.searchsorted(w["t_s"], truths[0]["stop_t_s"]))
+    cmds = [ctl.step(w["t_s"][i], w["thigh_deg"][i], w["ankle_height_mm"][i]) for i in range(n)]
+    cmds.append(ctl.step(int(w["t_s"][n]) + 1, 3, 0))  # ints, one step after the stride
+    assert any(c.entered for c in cmds) and {c.state for c in cmds} >= {"stance", "level_swing", "crossing"}
+    for c in cmds:
+        for name in ("t_s", "knee_set_point_deg", "progress", "match_cost_deg", "entry_us", "ankle_rise_mm"):
+            assert type(getattr(c, name)) is float, (name, c)
+        assert type(c.valid) is bool and type(c.armed) is bool and type(c.entered) is bool
+        assert type(c.crossing_index) is int and type(c.swing_count) is int and type(c.match_end) is int
+        assert type(c.state) is str and type(c.reason) is str and type(c.trigger) is str
+        assert all(type(x) is float for x in c.match_params)
+
+
 def test_bad_config_names_the_field():
     with pytest.raises(ConfigError, match="control.trigger"):
         ControllerConfig(trigger="maybe")

@@ -96,12 +96,19 @@ class Command(NamedTuple):
     ankle_rise_mm: float = math.nan
 
 
+_new_command = tuple.__new__
+_NO_MATCH = (-1, 0.0, (0.0, 1.0, 0.0))
+
+
 class _Ring:
     """Fixed-capacity (t, value) history; O(1) append, ordered window read on demand."""
 
     def __init__(self, capacity: int):
         self.t = np.full(capacity, -np.inf)
         self.v = np.zeros(capacity)
+        # per-sample writes through memoryviews of the same memory (a third of a NumPy item assignment's time)
+        self._tm = memoryview(self.t)
+        self._vm = memoryview(self.v)
         self.n = 0
         self.cap = capacity
 
@@ -111,8 +118,8 @@ class _Ring:
 
     def append(self, t: float, v: float) -> None:
         i = self.n % self.cap
-        self.t[i] = t
-        self.v[i] = v
+        self._tm[i] = t
+        self._vm[i] = v
         self.n += 1
 
     def ordered(self) -> tuple[np.ndarray, np.ndarray]:
@@ -160,6 +167,11 @@ class CrossingController:
         self._thigh_trigger = "thigh" in triggers
         self.ankle_length = int(predictor.shapes.ankle_length)
         self.pre_length = int(predictor.shapes.pre_length)
+        # what every step reads, as floats once (the config is read at construction: a changed config needs a
+        # new controller)
+        self._max_abs_thigh = float(c.phase.max_abs_thigh_deg)
+        self._stance_knee = float(c.stance_knee_deg)
+        self._safe_knee = float(c.safe_knee_deg)
         self._level_knee = np.asarray(c.level_knee_deg, float)
         self._level = PhasePortraitEstimator(reference_thigh_deg=np.asarray(c.level_thigh_deg, float),
                                              reference_knee_deg=self._level_knee,
@@ -184,7 +196,7 @@ class CrossingController:
         self._last_t = -math.inf
         self._fault_t = math.nan
         self._reason = ""
-        self._set_point = self.config.stance_knee_deg
+        self._set_point = self._stance_knee
         self._progress = 0.0
         self._crossing_index = -1
         self._swing_count = 0
@@ -222,13 +234,12 @@ class CrossingController:
             return self._enter_fault(_finite_or(t_s, self._last_t), f"internal error: {type(exc).__name__}: {exc}")
 
     def _step(self, t_s, thigh_deg, ankle_height_mm, crossing_flag, knee_deg) -> Command:
-        c = self.config
         t = _finite_or(t_s, math.nan)
         v = _finite_or(thigh_deg, math.nan)
         if knee_deg is not None:
             self._knee_meas = _finite_or(knee_deg, math.nan)
         good_time = math.isfinite(t) and t > self._last_t
-        if good_time and math.isfinite(v) and abs(v) <= c.phase.max_abs_thigh_deg:
+        if good_time and math.isfinite(v) and abs(v) <= self._max_abs_thigh:
             self._thigh.append(t, v)
         if good_time:
             self._last_t = t
@@ -330,7 +341,7 @@ class CrossingController:
         self._last_valid_t = t
         v = float(thigh_deg)
         if self.state == STANCE:
-            self._set_point = c.stance_knee_deg
+            self._set_point = self._stance_knee
             self._progress = 0.0
             if e.onset:
                 v0 = float(self._level._onset.min_v)
@@ -374,11 +385,12 @@ class CrossingController:
             return True
         r = self._thigh
         w = c.trigger_thigh_rate_window_s
-        for k in range(1, min(r.n, r.cap)):  # the latest sample at least w before this one
-            i = (r.n - 1 - k) % r.cap
-            dt = t - float(r.t[i])
+        tm, vm, n, cap = r._tm, r._vm, r.n, r.cap
+        for k in range(1, min(n, cap)):  # the latest sample at least w before this one
+            i = (n - 1 - k) % cap
+            dt = t - tm[i]
             if dt >= w:
-                return (v - float(r.v[i])) / dt >= c.trigger_thigh_rate_deg_s
+                return (v - vm[i]) / dt >= c.trigger_thigh_rate_deg_s
         return False
 
     def _to_stance(self) -> None:
@@ -390,7 +402,7 @@ class CrossingController:
         estimator is kept until the next entry replaces it, so this step frees and resets nothing."""
         self.state = STANCE
         self._progress = 0.0
-        self._set_point = self.config.stance_knee_deg
+        self._set_point = self._stance_knee
 
     # ------------------------------------------------------------------------------------------ crossing
     def _enter_crossing(self, t: float, onset_t: float) -> Command:
@@ -485,7 +497,7 @@ class CrossingController:
         self._reason = reason
         self._est = None
         self._progress = 0.0
-        self._set_point = self.config.safe_knee_deg
+        self._set_point = self._safe_knee
         return self._command(t, False, reason=reason, entry_us=entry_us)
 
     def _fault_step(self, t: float, t_s, thigh_deg) -> Command:
@@ -498,7 +510,7 @@ class CrossingController:
             self._level.reset()
             self._reason = ""
             self._last_valid_t = tv
-            self._set_point = c.stance_knee_deg
+            self._set_point = self._stance_knee
             return self._command(t, True)
         if not math.isfinite(self._fault_t) and math.isfinite(tv):
             self._fault_t = tv
@@ -507,12 +519,14 @@ class CrossingController:
     # ------------------------------------------------------------------------------------------- output
     def _command(self, t: float, valid: bool, reason: str = "", entered: bool = False,
                  entry_us: float = 0.0) -> Command:
-        m = self._match if self.state == CROSSING or entered else (-1, 0.0, (0.0, 1.0, 0.0))
-        rise = self._rise
-        return Command(float(t), self.state, float(self._set_point), float(self._progress), bool(valid), reason,
-                       bool(self._armed), self._armed or (self._armed_was if entered else ""),
-                       self._crossing_index, self._swing_count, m[0], m[1], m[2], entered, float(entry_us),
-                       float(rise))
+        # every value is already of its field's type (floats from _finite_or and float(); bools): the tuple is
+        # built directly, without the keyword binding of Command(...), which was a fifth of a stance step's own
+        # time (measured: docs/control_measurements.md)
+        m = self._match if entered or self.state == CROSSING else _NO_MATCH
+        armed = self._armed
+        return _new_command(Command, (t, self.state, self._set_point, self._progress, valid, reason, armed != "",
+                                      armed or (self._armed_was if entered else ""), self._crossing_index,
+                                      self._swing_count, m[0], m[1], m[2], entered, entry_us, self._rise))
 
 
 def _finite_or(x, default: float) -> float:
