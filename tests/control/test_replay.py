@@ -1,6 +1,7 @@
 """`obstacle-phase replay`: the recording's channels + the controller's as MCAP, a figure, the Foxglove layout."""
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -59,6 +60,14 @@ def test_replay_writes_every_channel_and_the_controllers_decisions(synthetic_rec
     # control messages are stamped with their frame's mocap time, like the markers
     assert all(m.log_time == round(json.loads(m.data)["t_s"] * 1e9) for _, m in rep["/control/command"])
     assert png.exists() and png.stat().st_size > 10_000
+    # written through a temporary file (0600 from mkstemp), then given the mode the umask says, like the figure
+    assert out.stat().st_mode & 0o777 == png.stat().st_mode & 0o777 == 0o666 & ~_umask()
+
+
+def _umask() -> int:
+    m = os.umask(0)
+    os.umask(m)
+    return m
 
 
 def test_foxglove_layout_names_only_channels_and_fields_the_replay_writes():

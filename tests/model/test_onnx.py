@@ -1,6 +1,7 @@
 """The torch-free model: export to ONNX, parity with torch, predicting without torch (issue 13 section 3)."""
 
 import json
+import os
 import subprocess
 import sys
 import textwrap
@@ -176,6 +177,10 @@ def test_export_onnx_command_writes_beside_the_model(trained, tmp_path):
                          check=False, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert (tmp_path / "model.onnx").exists()
+    # written through a temporary file (0600 from mkstemp), then given the mode the umask says
+    umask = os.umask(0)
+    os.umask(umask)
+    assert (tmp_path / "model.onnx").stat().st_mode & 0o777 == 0o666 & ~umask
     assert out.stdout.strip().endswith("model.onnx")
     missing = subprocess.run([sys.executable, "-m", "obstacle_phase.cli", "export-onnx",
                               str(tmp_path / "nope.pt")], check=False, capture_output=True, text=True)

@@ -110,6 +110,9 @@ def write_replay(source: Path | str, out: Path | str, inputs, commands: list, pr
     out.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
     try:
+        umask = os.umask(0)  # mkstemp creates 0600; a replay is a file like any other: the umask decides
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         with os.fdopen(fd, "wb") as fh, open(source, "rb") as src:
             w = Writer(fh)
             w.start(profile="", library="obstacle_phase.control.replay")

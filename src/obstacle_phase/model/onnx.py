@@ -98,6 +98,9 @@ def export_onnx(model_path: Path | str, out_path: Path | str, tolerance_deg: flo
     fd, tmp_name = tempfile.mkstemp(prefix=f".{out_path.stem}-", suffix=".onnx", dir=out_path.parent)
     os.close(fd)
     tmp = Path(tmp_name)
+    umask = os.umask(0)  # mkstemp creates 0600; the model is a file like any other: the umask decides
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)
     try:
         import warnings
 
