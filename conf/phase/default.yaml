@@ -153,7 +153,7 @@ tracker_progress_max: 1.1
 # see tracker_progress_max
 tracker_progress_step: 0.005
 # rate grid: this many log-spaced values between the factors times 1 / expected swing duration
-tracker_rate_points: 11
+tracker_rate_points: 9
 # see tracker_rate_points
 tracker_rate_min_factor: 0.6
 # see tracker_rate_points
@@ -165,13 +165,24 @@ tracker_progress_diffusion_per_sqrt_s: 0.02
 # random walk of log rate, per sqrt(second)
 tracker_rate_diffusion_per_sqrt_s: 0.3
 # amplitude grid (the rise is this times the reference's)
-tracker_amplitude_points: 5
+tracker_amplitude_points: 9
 # see tracker_amplitude_points
 tracker_amplitude_min: 0.85
 # see tracker_amplitude_points
 tracker_amplitude_max: 1.15
 # sd of the amplitude prior
 tracker_amplitude_prior_sd: 0.08
+# amplitudes added beyond the grid's [tracker_amplitude_min, tracker_amplitude_max] (coarser tails: a swing
+# far from the reference's rise)
+tracker_amplitude_tails:
+- 0.625
+- 0.75
+- 1.3
+- 1.5
+- 1.75
+# share of the amplitude prior spread evenly over the grid (a heavy tail: a swing far from the reference's
+# rise is still tracked)
+tracker_amplitude_prior_floor: 0.02
 # reference mismatch: sd of a value error, deg ...
 tracker_model_sd_deg: 1.5
 # ... plus this times the reference's slope (deg/s), s

@@ -163,3 +163,22 @@ def test_the_occupied_ranges_drop_no_mass_the_full_grid_would_keep():
         T._step = orig
         del T._step_kernel
     assert len(seen) > 100 and min(seen) < tr._bel.size / 4  # the check ran, and the ranges do prune
+
+
+@pytest.mark.parametrize("gain", [0.7, 1.45])
+def test_a_swing_whose_rise_is_far_from_the_references_is_still_tracked_by_the_amplitude_tails(gain):
+    # a rise 0.7x / 1.45x the reference's lies beyond the core amplitude grid (0.85-1.15): the tails keep the
+    # progress RMSE at 6-8 % (measured 7.9 / 6.2 %); with no tails it is 13-16 % (progress pinned near the
+    # reference's peak while the measured thigh is beyond any amplitude the grid holds)
+    big = P.SwingProfile(duration_s=0.8, min_deg=-12.0, peak_deg=-12.0 + 72.0 * gain, peak_at=0.7,
+                         end_deg=-12.0 + 52.0 * gain)
+    t, y, p = P.stream(big)
+    on = (p > 0) & (p < 1)
+    rmse = {}
+    for name, cfg in [("tails", PhaseConfig()),
+                      ("none", PhaseConfig(tracker_amplitude_tails=[], tracker_amplitude_prior_floor=0.0))]:
+        tr = ProgressTracker(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE,
+                             expected_swing_s=PROF.duration_s, config=cfg)
+        rmse[name] = _rmse(run_stream(tr, t, y)["progress"][on] - p[on])
+    assert rmse["tails"] < 0.09, rmse
+    assert rmse["none"] > 1.5 * rmse["tails"], rmse

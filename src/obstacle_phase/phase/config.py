@@ -205,7 +205,7 @@ class PhaseConfig:
     tracker_progress_max: float = param(1.1, doc="progress grid: from 0 to this, in steps of "
                                         "tracker_progress_step (share of the swing)", ge=1.0, le=100.0)
     tracker_progress_step: float = param(0.005, doc="see tracker_progress_max", gt=0.0, le=0.05)
-    tracker_rate_points: int = param(11, doc="rate grid: this many log-spaced values between the factors times "
+    tracker_rate_points: int = param(9, doc="rate grid: this many log-spaced values between the factors times "
                                      "1 / expected swing duration", ge=1, le=10000)
     tracker_rate_min_factor: float = param(0.6, doc="see tracker_rate_points", gt=0.0, le=1.0)
     tracker_rate_max_factor: float = param(1.6, doc="see tracker_rate_points", ge=1.0, le=1e3)
@@ -215,11 +215,18 @@ class PhaseConfig:
                                                          "swing), per sqrt(second)", ge=0.0, le=1e3)
     tracker_rate_diffusion_per_sqrt_s: float = param(0.3, doc="random walk of log rate, per sqrt(second)",
                                                      ge=0.0, le=1e3)
-    tracker_amplitude_points: int = param(5, doc="amplitude grid (the rise is this times the reference's)",
+    tracker_amplitude_points: int = param(9, doc="amplitude grid (the rise is this times the reference's)",
                                           ge=1, le=10000)
     tracker_amplitude_min: float = param(0.85, doc="see tracker_amplitude_points", gt=0.0, le=1.0)
     tracker_amplitude_max: float = param(1.15, doc="see tracker_amplitude_points", ge=1.0, le=1e3)
     tracker_amplitude_prior_sd: float = param(0.08, doc="sd of the amplitude prior", gt=0.0, le=1e3)
+    tracker_amplitude_tails: list[float] = param(factory=lambda: [0.625, 0.75, 1.3, 1.5, 1.75],
+                                                 doc="amplitudes added beyond the grid's [tracker_amplitude_min, "
+                                                 "tracker_amplitude_max] (coarser tails: a swing far from the "
+                                                 "reference's rise)", gt=0.0, le=1e3, max_items=100)
+    tracker_amplitude_prior_floor: float = param(0.02, doc="share of the amplitude prior spread evenly over the "
+                                                 "grid (a heavy tail: a swing far from the reference's rise "
+                                                 "is still tracked)", ge=0.0, le=1.0)
     tracker_model_sd_deg: float = param(1.5, doc="reference mismatch: sd of a value error, deg ...", gt=0.0,
                                         le=1e3)
     tracker_model_slope_s: float = param(0.0, doc="... plus this times the reference's slope (deg/s), s",

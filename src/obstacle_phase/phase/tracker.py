@@ -11,9 +11,12 @@ minimum, the peak), where a single match cannot tell progress, are bridged by a 
   ``tracker_progress_max`` in steps of ``tracker_progress_step`` (share of the swing), r = progress per second
   on ``tracker_rate_points`` log-spaced values from ``tracker_rate_min_factor`` to ``tracker_rate_max_factor``
   times the nominal rate 1 / expected swing duration (log-normal prior, sd ``tracker_rate_prior_sd``), s on
-  ``tracker_amplitude_points`` values in [``tracker_amplitude_min``, ``tracker_amplitude_max``] (the rise is
-  s times the reference's; normal prior, sd ``tracker_amplitude_prior_sd``); plus one "not started" state,
-  the reservoir.
+  ``tracker_amplitude_points`` values in [``tracker_amplitude_min``, ``tracker_amplitude_max``] plus the
+  coarser ``tracker_amplitude_tails`` beyond them (the rise is s times the reference's; prior: normal about
+  1 with sd ``tracker_amplitude_prior_sd``, a share ``tracker_amplitude_prior_floor`` of it spread evenly
+  over the points, so a swing whose rise is far from the reference's, e.g. 1.6x, is still tracked where a
+  grid ending at 1.15 pinned its progress at the reference's peak); plus one "not started" state, the
+  reservoir.
 - **Onset as a change point.** The shared onset detector's smoothed running minimum
   (:mod:`obstacle_phase.phase.onset`, an exponentially weighted local linear fit) marks where the swing would
   start: at each new minimum every hypothesis goes back to the reservoir and the start level v0 is set to the
@@ -42,9 +45,9 @@ minimum, the peak), where a single match cannot tell progress, are bridged by a 
   swing), so samples closer than ``tracker_model_corr_s`` do not count as independent evidence against it
   (the belief then does not grow more confident with the rate alone). A share
   ``tracker_outlier_share`` of uniform likelihood keeps a surprising sample from emptying the grid;
-  hypotheses (and the reservoir) whose weight falls below 1e-12 are dropped. Each (amplitude, rate) row
+  hypotheses (and the reservoir) whose weight falls below 1e-5 are dropped. Each (amplitude, rate) row
   keeps the range of progress cells it occupies, and the prediction and the measurement visit only those
-  (about 900 of the 12155 cells in a swing at the defaults), in one compiled call per update.
+  (a median 370 of the 27846 cells in a swing at the defaults), in one compiled call per update.
 - **Output.** Progress = the ``tracker_quantile`` quantile of the posterior progress given the swing started
   (0: the posterior mean), clipped to [0, 1] and never below the previous update's within a swing (never a
   jump backwards); knee command = the reference knee at that progress.
@@ -67,6 +70,10 @@ from obstacle_phase.phase.onset import NEW_MIN, OnsetDetector
 from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate, SwingBuffer
 
 __all__ = ["ProgressTracker"]
+
+#: a hypothesis (cell or reservoir) whose posterior weight falls below this is dropped (docs/tracker.md: 1e-12
+#: to 1e-5 give the same tuning figures, 1e-4 starts to cost; 1e-5 visits a quarter of the cells 1e-12 does)
+_DROP = 1e-5
 
 
 @nb.njit(cache=True, nogil=True)
@@ -176,9 +183,9 @@ def _predict(bel, lo, hi, tmp, nlo, nhi, rates, dt, step, q_p, mix):
 
 @nb.njit(cache=True, nogil=True)
 def _measure(bel, lo, hi, res, h_rel, var_model, amps, v_rel, var_noise, outlier, out, marg, quantile,
-             model_scale):
+             model_scale, likc, ivar, isd):
     """Multiply the belief and the reservoir by the likelihood of a sample ``v_rel = v - v0`` and normalise,
-    over the occupied ranges (which shrink to the cells kept). ``out`` gets (the ``quantile`` quantile of the
+    over the occupied ranges (which shrink to the cells kept); ``likc``, ``ivar``, ``isd``: (P,) scratch. ``out`` gets (the ``quantile`` quantile of the
     progress cell given the swing started, or its mean when ``quantile`` is 0; the probability it started);
     returns False when the belief is empty."""
     n_s, n_r, n_p = bel.shape
@@ -190,6 +197,17 @@ def _measure(bel, lo, hi, res, h_rel, var_model, amps, v_rel, var_noise, outlier
     mean = 0.0
     for j in range(n_p):
         marg[j] = 0.0
+    # 1 / sd per progress cell (the model error depends on the cell, not on the amplitude)
+    g0 = n_p
+    g1 = -1
+    for si in range(n_s):
+        for ri in range(n_r):
+            if hi[si, ri] >= lo[si, ri]:
+                g0 = min(g0, lo[si, ri])
+                g1 = max(g1, hi[si, ri])
+    for j in range(g0, g1 + 1):
+        ivar[j] = 1.0 / (var_noise + model_scale * var_model[j])
+        isd[j] = math.sqrt(ivar[j])
     for si in range(n_s):
         s = amps[si]
         c0 = n_p
@@ -199,21 +217,20 @@ def _measure(bel, lo, hi, res, h_rel, var_model, amps, v_rel, var_noise, outlier
                 c0 = min(c0, lo[si, ri])
                 c1 = max(c1, hi[si, ri])
         for j in range(c0, c1 + 1):
-            col = 0.0
-            for ri in range(n_r):
-                col += bel[si, ri, j]
-            if col == 0.0:  # pruned: no exp for a cell without mass
-                continue
             d = v_rel - s * h_rel[j]
-            var = var_noise + model_scale * var_model[j]
-            z = d * d / var
-            lik = (math.exp(-0.5 * z) if z < 1400.0 else 0.0) / math.sqrt(var) + outlier
-            for ri in range(n_r):
-                bel[si, ri, j] *= lik
-            col *= lik
-            total += col
-            mean += col * j
-            marg[j] += col
+            z = d * d * ivar[j]
+            likc[j] = (math.exp(-0.5 * z) if z < 1400.0 else 0.0) * isd[j] + outlier
+        for ri in range(n_r):
+            row = bel[si, ri]
+            for j in range(lo[si, ri], hi[si, ri] + 1):
+                w = row[j]
+                if w == 0.0:
+                    continue
+                w *= likc[j]
+                row[j] = w
+                total += w
+                mean += w * j
+                marg[j] += w
     grand = total + r0
     if not grand > 0.0 or not math.isfinite(grand):
         return False
@@ -227,8 +244,8 @@ def _measure(bel, lo, hi, res, h_rel, var_model, amps, v_rel, var_noise, outlier
             row = bel[si, ri]
             for j in range(a0, a1 + 1):
                 w = row[j] * inv
-                # hypotheses below 1e-12 are dropped (they cost an exp per sample and can never matter)
-                if w > 1e-12:
+                # hypotheses below _DROP are dropped (they cost work every update and do not move the output)
+                if w > _DROP:
                     row[j] = w
                     if k0 == n_p:
                         k0 = j
@@ -238,7 +255,7 @@ def _measure(bel, lo, hi, res, h_rel, var_model, amps, v_rel, var_noise, outlier
             lo[si, ri] = k0
             hi[si, ri] = k1
     r = r0 * inv
-    res[0] = r if r > 1e-12 else 0.0  # the reservoir is dropped below the same weight as a cell
+    res[0] = r if r > _DROP else 0.0  # the reservoir is dropped below the same weight as a cell
     out[0] = mean / total if total > 0.0 else 0.0
     if quantile > 0.0 and total > 0.0:
         # the quantile of the progress marginal (given the swing started), linear within a cell
@@ -256,15 +273,15 @@ def _measure(bel, lo, hi, res, h_rel, var_model, amps, v_rel, var_noise, outlier
 
 @nb.njit(cache=True, nogil=True)
 def _step(bel, lo, hi, res, tmp, nlo, nhi, entry, rates, h_rel, var_model, amps, dt, step, share, q_p, mix,
-          v_rel, var_noise, outlier, out, marg, quantile, model_scale):
-    """One update in one compiled call: what leaves the reservoir over dt (``share`` of it) enters half
+          v_rel, var_noise, outlier, out, marg, quantile, model_scale, likc, ivar, isd):
+    """One update in one compiled call (``likc``, ``ivar``, ``isd``: (P,) scratch): what leaves the reservoir over dt (``share`` of it) enters half
     before the constant-rate prediction and half after it, then the sample's likelihood (:func:`_measure`)."""
     if dt > 0.0:
         _leak(bel, lo, hi, res, entry, 0.5 * share)
         _predict(bel, lo, hi, tmp, nlo, nhi, rates, dt, step, q_p, mix)
         _leak(bel, lo, hi, res, entry, 0.5 * share / (1.0 - 0.5 * share))
     return _measure(bel, lo, hi, res, h_rel, var_model, amps, v_rel, var_noise, outlier, out, marg, quantile,
-                    model_scale)
+                    model_scale, likc, ivar, isd)
 
 
 def _interp_ref(ref: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -324,10 +341,15 @@ class ProgressTracker:
         rp = np.exp(-0.5 * (logs / float(c.tracker_rate_prior_sd)) ** 2)
         self._rate_prior = rp / rp.sum()
         n_s = int(c.tracker_amplitude_points)
-        self._amps = (np.linspace(float(c.tracker_amplitude_min), float(c.tracker_amplitude_max), n_s)
-                      if n_s > 1 else np.ones(1))
+        core = (np.linspace(float(c.tracker_amplitude_min), float(c.tracker_amplitude_max), n_s)
+                if n_s > 1 else np.ones(1))
+        tails = [float(a) for a in c.tracker_amplitude_tails if not core[0] <= float(a) <= core[-1]]
+        self._amps = np.array(sorted([*core, *tails]))
+        n_s = self._amps.size
         ap = np.exp(-0.5 * ((self._amps - 1.0) / float(c.tracker_amplitude_prior_sd)) ** 2)
-        self._amp_prior = ap / ap.sum()
+        ap = ap / ap.sum()
+        floor = float(c.tracker_amplitude_prior_floor)
+        self._amp_prior = (1.0 - floor) * ap + floor / n_s
         self._bel = np.zeros((n_s, n_r, n_p))
         #: each (amplitude, rate) row's occupied progress cells lo..hi (empty: lo > hi); every other cell is 0
         self._lo = np.full((n_s, n_r), n_p, dtype=np.int64)
@@ -335,6 +357,7 @@ class ProgressTracker:
         self._nlo = np.zeros(n_r, dtype=np.int64)
         self._nhi = np.zeros(n_r, dtype=np.int64)
         self._tmp = np.zeros(n_p)
+        self._likc, self._ivar, self._isd = np.zeros(n_p), np.zeros(n_p), np.zeros(n_p)
         self._q_p_per_s = (float(c.tracker_progress_diffusion_per_sqrt_s) / step) ** 2 / 2.0
         self._mix_per_s = (float(c.tracker_rate_diffusion_per_sqrt_s) / self._log_step) ** 2 / 2.0
         self._outlier = float(c.tracker_outlier_share)
@@ -421,7 +444,8 @@ class ProgressTracker:
         return _step(self._bel, self._lo, self._hi, self._res, self._tmp, self._nlo, self._nhi, self._entry,
                      self._rates, self._h_rel, self._var_model, self._amps, dt, self._step, share,
                      min(self._q_p_per_s * dt, 0.25), min(self._mix_per_s * dt, 0.25), v - self._v0, var_noise,
-                     self._outlier, self._out, self._marg, self._quantile, scale)
+                     self._outlier, self._out, self._marg, self._quantile, scale, self._likc, self._ivar,
+                     self._isd)
 
     def _pre_onset(self, t: float, v: float, prev_t: float) -> Estimate:
         code = self._onset.step(t, v)
