@@ -78,6 +78,7 @@ Where this departs from the paper or METHOD (METHOD is followed where the two di
 from __future__ import annotations
 
 import math
+import types
 from typing import NamedTuple
 
 import numba as nb
@@ -93,7 +94,7 @@ from obstacle_phase.phase.dtw import (
     NORM_PATH,
     NORM_SUM,
     Band,
-    make_work,
+    Work,
 )
 from obstacle_phase.phase.extension import (
     EXTENSION_NAMES,
@@ -109,7 +110,6 @@ from obstacle_phase.phase.search import (
     SearchSpec,
     grid_search,
     heuristic_search,
-    make_scratch,
     pack_spec,
 )
 from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate, SwingBuffer
@@ -183,6 +183,208 @@ def prepare_cs(t_buf, v_buf, k, n, l1, case, amplitude, decay_k, num_cycles, dec
         write_lin_extension(cs_out, l1, b, first_slope(cs_out[l1:], n), decay_c)
 
 
+# ----------------------------------------------------------------------------- the compiled update
+# An in-swing update is one call of :func:`swing_core` (a Python-to-numba call costs ~0.1 us per array argument,
+# and the update's Python about as much as 3-4 DTW passes: docs/estimator.md). Its constants, its per-swing
+# state and every buffer live in one float64 array (the *arena*), carved into views by the offsets below;
+# only the kernel's int64 path lengths are a second array.
+(_M, _L1, _N, _CAP, _MK, _RECENT_Q, _AMP, _DK, _NCYC, _DC, _ALIGN_SAMPLES, _ALIGN_SKIP_FIRST, _TY_SHRINK, _TY_NONE,
+ _RS_START, _GRID, _SHORT_FIRST, _LONG_CONSECUTIVE, _LONG_WINDOW, _RESCAN_COST, _COARSE_POINTS, _SCAN_POINTS,
+ _SCAN_PER_UPDATE, _SY_STEP_FIRST, _SY_MIN_FIRST, _SY_STEP_TRACK, _SY_MIN_TRACK, _MONOTONE, _LONG_THRESHOLD,
+ _RESTART_MAX_PROGRESS, _N_SPEC,
+ # offsets of the arrays in the arena
+ _O_T, _O_V, _O_CS, _O_RS, _O_ROWS, _O_SEG, _O_RES, _O_SCRATCH, _O_OUT, _O_SPEC, _O_KNEE, _O_RESULT,
+ # the swing's state (reset by PhaseEstimator._start_swing_state)
+ _UPDATES, _CONSECUTIVE, _CASE, _PREV_SY, _PREV_NM, _PREV_DTY, _PREV_COST, _PREV_END, _PREV_ELAPSED, _ALIGN_N,
+ _ALIGN_V, _CS_START, _PROGRESS, _K, _HEADER) = range(58)
+#: what swing_core's result vector holds (what an Estimate needs)
+_RESULT_FIELDS = ("progress", "knee_command_deg", "match_end", "t_y", "s_y", "s_x", "case", "cost", "evaluations")
+#: swing_core's return codes
+_OK, _RESTART, _NO_MATCH = 0, 1, 2
+#: swing_core's modes: a new in-swing sample (false-onset check, append, match), or match only (the onset's sample,
+#: already in the buffer)
+_SAMPLE, _MATCH_ONLY = 0, 1
+
+
+@nb.njit(cache=True, nogil=True)
+def swing_core(a, plen, t, v, drop, mode):
+    """One in-swing update (``mode`` _SAMPLE: the false-onset check, the sample appended to the swing buffer, the
+    match) or the match alone (_MATCH_ONLY) on the arena ``a``; returns _OK (the result vector filled),
+    _RESTART (a false onset: nothing changed) or _NO_MATCH. ``drop``: how far (deg) the recent samples' mean may
+    fall below the swing's start before the onset counts as false."""
+    m = int(a[_M])
+    l1 = int(a[_L1])
+    n = int(a[_N])
+    cap = int(a[_CAP])
+    o = int(a[_O_T])
+    tb = a[o:o + cap]
+    o = int(a[_O_V])
+    vb = a[o:o + cap]
+    k = int(a[_K])
+    if mode == _SAMPLE:
+        # a false onset (noise at a flat bottom, or while the thigh is still falling): the recent samples'
+        # mean falls below the swing's start by more than the noise allows, early in the swing
+        q = min(k, int(a[_RECENT_Q]))
+        acc = v
+        for i in range(k - q, k):
+            acc += vb[i]
+        recent = acc / (q + 1)
+        if recent < vb[0] - drop and a[_PROGRESS] < a[_RESTART_MAX_PROGRESS]:
+            return _RESTART
+        if k == cap:  # full: keep every other sample (stream.SwingBuffer.append, in place)
+            half = (k + 1) // 2
+            for i in range(half):
+                tb[i] = tb[2 * i]
+                vb[i] = vb[2 * i]
+            k = half
+        tb[k] = t
+        vb[k] = v
+        k += 1
+        a[_K] = k
+    updates = int(a[_UPDATES])
+    if updates < a[_SHORT_FIRST] or a[_CONSECUTIVE] < a[_LONG_CONSECUTIVE]:
+        case = SHORT
+    else:
+        case = LONG
+    a[_CASE] = case
+    o = int(a[_O_CS])
+    cs = a[o:o + l1 + n]
+    prepare_cs(tb, vb, k, n, l1, case, a[_AMP], a[_DK], a[_NCYC], a[_DC], cs)
+    align_samples = int(a[_ALIGN_SAMPLES])
+    align_n = int(a[_ALIGN_N])
+    rs_start = a[_RS_START]
+    if align_n < align_samples and k > align_n:
+        # the start value for the t_y alignment: mean of the align_samples raw samples right after the
+        # swing's first one. The first sample is the running minimum, so with noise it is biased low by
+        # the minimum search (about 2 sigma at 1 deg noise, which shifted the whole transform); the next
+        # ones are not selected. Fixed once they have arrived, so the buffer's thinning cannot move it.
+        # (A sum in order then a division: NumPy's mean, bit for bit, below 8 samples.)
+        if k == 1 or a[_ALIGN_SKIP_FIRST] == 0.0:
+            first = 0
+            count = min(align_samples, k)
+        else:
+            first = 1
+            count = min(align_samples, k - 1)
+        acc = 0.0
+        for i in range(first, first + count):
+            acc += vb[i]
+        a[_ALIGN_V] = acc / count
+        a[_ALIGN_N] = count
+        cs_start = a[_ALIGN_V]
+        ts = a[_TY_SHRINK]
+        if ts > 0:
+            # shrink small start differences toward no translation (they are mostly where the onset
+            # detector and the reference disagree about a flat minimum), keep large ones (an offset
+            # prediction)
+            d = cs_start - rs_start
+            cs_start = rs_start + d * d * d / (d * d + ts * ts)
+        if a[_TY_NONE] != 0.0:
+            cs_start = rs_start  # t_y keeps the reference's own start (no alignment)
+        a[_CS_START] = cs_start  # fixed with the alignment, so computed once with it
+    cs_start = a[_CS_START]
+    o = int(a[_O_RS]) + case * (l1 + m)
+    rs = a[o:o + l1 + m]
+    elapsed = t - tb[0]
+    prev_elapsed = a[_PREV_ELAPSED]
+    if updates == 0 or prev_elapsed <= 0.0:
+        nm0 = 1.0
+    else:
+        # constant-speed prediction of the matched span from the last match (warm start)
+        # (n' itself, not n' - 1, is scaled: a window stuck at n' = 1 on a flat start can then grow)
+        nm0 = a[_PREV_NM] * elapsed / prev_elapsed
+        nm0 = min(max(nm0, 1.0), float(m))
+    end_lo, end_hi = l1, l1 + m - 1
+    if case == LONG:
+        # the last match's end predicted forward at constant speed (from the end itself, not from the
+        # window, so this holds whatever the band)
+        e_prev = a[_PREV_END] - l1
+        e_pred = l1 + e_prev * (elapsed / prev_elapsed if prev_elapsed > 0 else 1.0)
+        e_pred = round(min(max(e_pred, float(l1)), float(l1 + m - 1)))
+        long_window = int(a[_LONG_WINDOW])
+        end_lo = max(l1, e_pred - long_window)
+        end_hi = min(l1 + m - 1, e_pred + long_window)
+    cols = l1 + m
+    o = int(a[_O_ROWS])
+    rows = a[o:o + 8 * cols].reshape(2, 4, cols)
+    o = int(a[_O_SEG])
+    seg = a[o:o + 8 * cols].reshape(2, 4, cols)
+    o = int(a[_O_RES])
+    res = a[o:o + 16].reshape(4, 4)
+    o = int(a[_O_SCRATCH])
+    scratch = a[o:o + 55].reshape(11, 5)
+    o = int(a[_O_OUT])
+    out = a[o:o + OUT_LEN]
+    o = int(a[_O_SPEC])
+    spec = a[o:o + int(a[_N_SPEC])]
+    if a[_GRID] != 0.0:
+        grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, rows, plen, seg, res, scratch, out)
+    else:
+        short_first = int(a[_SHORT_FIRST])
+        first_updates = updates < short_first
+        # a coarse window scan on the first updates, and again whenever the last match was poor (the
+        # tracked window can get stuck where a flat start made every window look alike)
+        rescan = first_updates or a[_PREV_COST] > a[_RESCAN_COST]
+        coarse = int(a[_COARSE_POINTS]) if rescan else 0
+        scan_points = int(a[_SCAN_POINTS])
+        scan_per_update = int(a[_SCAN_PER_UPDATE])
+        if first_updates:
+            sy_step, sy_min_step = a[_SY_STEP_FIRST], a[_SY_MIN_FIRST]
+        else:
+            sy_step, sy_min_step = a[_SY_STEP_TRACK], a[_SY_MIN_TRACK]
+        heuristic_search(cs, rs, l1, m, cs_start, rs_start, a[_PREV_SY], nm0, a[_PREV_DTY], coarse,
+                         0 if first_updates else scan_points,
+                         # after a poor match the whole s_y scan runs (a drifted s_y is rescued at once)
+                         scan_points if rescan else scan_per_update,
+                         updates * scan_per_update, sy_step, sy_min_step, end_lo, end_hi, spec, rows, plen, seg,
+                         res, scratch, out)
+    a[_UPDATES] = updates + 1
+    cost = out[0]
+    end = int(out[1])
+    if end < 0 or not math.isfinite(cost):
+        # no admissible end (cannot happen with a sane band; kept so a control loop never sees garbage)
+        return _NO_MATCH
+    s_y = out[2]
+    n_matched = out[4]
+    frac = out[8]
+    a[_PREV_SY] = s_y
+    a[_PREV_NM] = n_matched
+    a[_PREV_DTY] = out[7]
+    a[_PREV_COST] = cost
+    a[_PREV_END] = end + frac
+    a[_PREV_ELAPSED] = elapsed
+    p = (end + frac - l1) / (m - 1)
+    p = 0.0 if p < 0.0 else (min(p, 1.0))
+    if a[_MONOTONE] != 0.0 and p < a[_PROGRESS]:
+        p = a[_PROGRESS]
+    a[_PROGRESS] = p
+    a[_CONSECUTIVE] = a[_CONSECUTIVE] + 1 if p > a[_LONG_THRESHOLD] else 0
+    mk = int(a[_MK])
+    o = int(a[_O_RESULT])
+    r = a[o:o + 9]
+    r[0] = p
+    r[1] = a[int(a[_O_KNEE]) + round(p * (mk - 1))]
+    r[2] = end
+    r[3] = out[3]
+    r[4] = s_y
+    r[5] = n_matched / n
+    r[6] = case
+    r[7] = cost
+    r[8] = out[5]
+    return _OK
+
+
+def _core_with(heuristic, grid):
+    """:func:`swing_core` itself, or (when a search function was replaced: the benchmark's tslearn twins, the
+    tests' spies) its Python source run with those search functions."""
+    if heuristic is heuristic_search and grid is grid_search:
+        return swing_core
+    f = swing_core.py_func
+    env = dict(f.__globals__)
+    env["heuristic_search"] = heuristic
+    env["grid_search"] = grid
+    return types.FunctionType(f.__code__, env, f.__name__, f.__defaults__, f.__closure__)
+
+
 def _as_reference(values, name: str, min_len: int) -> np.ndarray:
     try:
         arr = np.asarray(values, dtype=np.float64)
@@ -254,54 +456,102 @@ class PhaseEstimator:
         self._m = m = rs.size
         self._l1 = l1 = int(c.l1)
         self._n = n = int(c.n)
+        cap = int(c.max_swing_samples)
+        mk = self.reference_knee_deg.size
+        cols = l1 + m
+        # the search's constant arguments, converted once (per update, attribute look-ups and float() calls on
+        # the config cost more than a DTW pass; issue 3's latency goal)
+        self._cost_mode = int(_COST_CODES[c.local_cost])
+        self._norm = int(_NORM_CODES[c.normalisation])
+        ty_search = c.ty_mode == "search"
+        spec = pack_spec(SearchSpec(
+            float(c.sy_min), float(c.sy_max), float(c.sy_prior_deg), float(c.sx_probe_samples),
+            int(c.tie_iterations), ty_search, float(c.ty_range_deg) if ty_search else 0.0, int(c.max_evaluations),
+            float(c.sy_grid_step), float(c.sx_grid_step_samples), int(c.ty_grid_points),
+            Band(float(c.band_min_samples), float(c.band_fraction), float(c.warp_penalty_deg), self._cost_mode,
+                 self._norm)))
+        # the arena (see swing_core): the constants, the swing's state, then every buffer, allocated once per
+        # estimator (never per update)
+        sizes = [("t", cap), ("v", cap), ("cs", l1 + n), ("rs", 2 * cols), ("rows", 8 * cols), ("seg", 8 * cols),
+                 ("res", 16), ("scratch", 55), ("out", OUT_LEN), ("spec", spec.size), ("knee", mk),
+                 ("result", len(_RESULT_FIELDS))]
+        offsets = {}
+        pos = _HEADER
+        for name, size in sizes:
+            offsets[name] = pos
+            pos += size
+        a = self._arena = np.zeros(pos)
+        self._plen = np.zeros((2, 4, cols), dtype=np.int64)  # the kernel's path lengths (int64)
+        (a[_O_T], a[_O_V], a[_O_CS], a[_O_RS], a[_O_ROWS], a[_O_SEG], a[_O_RES], a[_O_SCRATCH], a[_O_OUT], a[_O_SPEC],
+         a[_O_KNEE], a[_O_RESULT]) = (offsets[name] for name, _ in sizes)
+
+        def view(name, size, shape=None):
+            o = offsets[name]
+            return a[o:o + size] if shape is None else a[o:o + size].reshape(shape)
+
         # RS' for both cases, built once: the reference does not change within a swing
-        self._rs_ext = np.empty((2, l1 + m))
+        self._rs_ext = view("rs", 2 * cols, (2, cols))
         write_sin_extension(self._rs_ext[SHORT], l1, float(rs[0]), float(c.sin_amplitude_deg),
                             float(c.sin_decay_k), float(c.sin_num_cycles))
         write_lin_extension(self._rs_ext[LONG], l1, float(rs[0]), first_slope(rs, m), float(c.lin_decay_c))
         self._rs_ext[:, l1:] = rs
+        view("knee", mk)[:] = self.reference_knee_deg
+        view("spec", spec.size)[:] = spec
+        self._cs = view("cs", l1 + n)
+        # the DTW kernel's buffers (4 lanes: the compass directions)
+        self._work = Work(view("rows", 8 * cols, (2, 4, cols)), self._plen, view("seg", 8 * cols, (2, 4, cols)),
+                          view("res", 16, (4, 4)))
+        self._out = view("out", OUT_LEN)
+        self._scratch = view("scratch", 55, (11, 5))
+        self._result = view("result", len(_RESULT_FIELDS))
+        self._buf = SwingBuffer(cap)
+        self._buf.t = view("t", cap)  # the swing buffer's samples live in the arena too
+        self._buf.v = view("v", cap)
         # the reference's start value for the t_y alignment, averaged like the measured one (a noisy first
         # sample of a measured reference would otherwise shift the whole transform)
         self._rs_start = float(np.mean(rs[: max(1, min(int(c.align_samples), m))]))
-        # work buffers, allocated once per estimator (never per update)
-        self._cs = np.empty(l1 + n)
-        self._work = make_work(4, l1 + m)  # the DTW kernel's buffers (4 lanes: the compass directions)
-        self._out = np.zeros(OUT_LEN)
-        self._scratch = make_scratch()
-        self._buf = SwingBuffer(int(c.max_swing_samples))
-        # scalar arguments with fixed types (so numba never recompiles on a new type)
-        self._cost_mode = int(_COST_CODES[c.local_cost])
-        self._norm = int(_NORM_CODES[c.normalisation])
-        self._ty_search = c.ty_mode == "search"
-        self._ty_range = float(c.ty_range_deg) if self._ty_search else 0.0
-        self._grid = c.search == "grid"
+        a[_M], a[_L1], a[_N], a[_CAP], a[_MK] = m, l1, n, cap, mk
+        a[_RECENT_Q] = int(c.restart_mean_samples) - 1
+        a[_AMP], a[_DK], a[_NCYC], a[_DC] = (float(c.sin_amplitude_deg), float(c.sin_decay_k),
+                                             float(c.sin_num_cycles), float(c.lin_decay_c))
+        a[_ALIGN_SAMPLES], a[_ALIGN_SKIP_FIRST] = int(c.align_samples), bool(c.align_skip_first)
+        a[_TY_SHRINK], a[_TY_NONE] = float(c.ty_shrink_deg), c.ty_mode == "none"
+        a[_RS_START], a[_GRID] = self._rs_start, c.search == "grid"
+        a[_SHORT_FIRST], a[_LONG_CONSECUTIVE] = int(c.short_first_updates), int(c.long_consecutive_updates)
+        a[_LONG_WINDOW], a[_RESCAN_COST] = int(c.long_window_samples), float(c.rescan_cost_deg)
+        a[_COARSE_POINTS], a[_SCAN_POINTS], a[_SCAN_PER_UPDATE] = (int(c.coarse_points), int(c.sy_scan_points),
+                                                                   int(c.sy_scan_per_update))
+        a[_SY_STEP_FIRST], a[_SY_MIN_FIRST] = float(c.sy_step), float(c.sy_min_step)
+        a[_SY_STEP_TRACK], a[_SY_MIN_TRACK] = float(c.sy_track_step), float(c.sy_min_step)
+        a[_MONOTONE], a[_LONG_THRESHOLD] = bool(c.monotone), float(c.long_progress_threshold)
+        a[_RESTART_MAX_PROGRESS], a[_N_SPEC] = float(c.restart_max_progress), spec.size
         # the search functions (compiled); benchmarks/phase_latency.py swaps in the same code with tslearn's DTW
-        self._grid_search = grid_search
-        self._heuristic_search = heuristic_search
+        # (the properties below then run swing_core's Python source with them)
+        self._searches = (heuristic_search, grid_search)
+        self._core = swing_core
         self._onset = OnsetDetector.from_config(c)
-        # the search's constant arguments, converted once (per update, attribute look-ups and float() calls on
-        # the config cost more than a DTW pass; issue 3's latency goal)
-        self._spec = pack_spec(SearchSpec(
-            float(c.sy_min), float(c.sy_max), float(c.sy_prior_deg), float(c.sx_probe_samples),
-            int(c.tie_iterations), self._ty_search, self._ty_range, int(c.max_evaluations), float(c.sy_grid_step),
-            float(c.sx_grid_step_samples), int(c.ty_grid_points),
-            Band(float(c.band_min_samples), float(c.band_fraction), float(c.warp_penalty_deg), self._cost_mode,
-                 self._norm)))
-        self._ext_args = (float(c.sin_amplitude_deg), float(c.sin_decay_k), float(c.sin_num_cycles),
-                          float(c.lin_decay_c))
-        self._scan_points = int(c.sy_scan_points)
-        self._scan_per_update = int(c.sy_scan_per_update)
-        self._coarse_points = int(c.coarse_points)
-        self._sy_steps_first = (float(c.sy_step), float(c.sy_min_step))
-        self._sy_steps_track = (float(c.sy_track_step), float(c.sy_min_step))
-        self._short_first = int(c.short_first_updates)
-        self._long_consecutive = int(c.long_consecutive_updates)
-        self._long_window = int(c.long_window_samples)
-        self._rescan_cost = float(c.rescan_cost_deg)
-        self._recent_q = int(c.restart_mean_samples) - 1
         self._gate = SampleGate.from_config(c)
         self._max_gap = float(c.max_gap_s)
+        self._restart_drop = float(c.restart_drop_deg)
         self.reset()
+
+    @property
+    def _heuristic_search(self):
+        return self._searches[0]
+
+    @_heuristic_search.setter
+    def _heuristic_search(self, fn) -> None:
+        self._searches = (fn, self._searches[1])
+        self._core = _core_with(*self._searches)
+
+    @property
+    def _grid_search(self):
+        return self._searches[1]
+
+    @_grid_search.setter
+    def _grid_search(self, fn) -> None:
+        self._searches = (self._searches[0], fn)
+        self._core = _core_with(*self._searches)
 
     # ------------------------------------------------------------------ state
     def reset(self) -> None:
@@ -316,19 +566,17 @@ class PhaseEstimator:
         self._last = Estimate(0.0, float(self.reference_knee_deg[0]), True, -1, (0.0, 1.0, 0.0), "none")
 
     def _start_swing_state(self) -> None:
-        self._updates = 0
-        self._consecutive_above = 0
-        self._case = SHORT
-        self._prev_sy = 1.0
-        self._prev_nm = 1.0
-        self._prev_dty = 0.0
-        self._prev_cost = 0.0
-        self._prev_end_pos = float(self._l1)
-        self._prev_elapsed = 0.0
-        self._align_n = 0
-        self._align_v = 0.0
-        self._cs_start = self._rs_start
-        self._progress = 0.0
+        a = self._arena
+        a[_UPDATES] = a[_CONSECUTIVE] = 0
+        a[_CASE] = SHORT
+        a[_PREV_SY] = a[_PREV_NM] = 1.0
+        a[_PREV_DTY] = a[_PREV_COST] = 0.0
+        a[_PREV_END] = float(self._l1)
+        a[_PREV_ELAPSED] = 0.0
+        a[_ALIGN_N] = 0
+        a[_ALIGN_V] = 0.0
+        a[_CS_START] = self._rs_start
+        a[_PROGRESS] = 0.0
 
     @property
     def last(self) -> Estimate:
@@ -354,7 +602,17 @@ class PhaseEstimator:
             if not self._in_swing:
                 est = self._pre_onset(t, v)
             else:
-                est = self._in_swing_update(t, v)
+                drop = max(self._restart_drop, self._onset.noise_sigma_deg())
+                code = self._core(self._arena, self._plen, t, v, drop, _SAMPLE)
+                if code == _RESTART:
+                    # the thigh fell well below the swing's start early on: that onset was false, restart the
+                    # search
+                    self._in_swing = False
+                    self._onset.rearm()
+                    self._buf.k = int(self._arena[_K])
+                    est = self._pre_onset(t, v)
+                else:
+                    est = self._estimate(code)
         except Exception as exc:  # noqa: BLE001  # pragma: no cover - defensive: a control loop must never see an exception
             return self._reject(f"internal error: {type(exc).__name__}")
         self._last = est
@@ -378,125 +636,15 @@ class PhaseEstimator:
                 self._in_swing = True
                 self._swing_index += 1
                 self._start_swing_state()
-                return self._match(t)
+                self._arena[_K] = self._buf.k  # the in-swing buffer is swing_core's from here on
+                return self._estimate(self._core(self._arena, self._plen, t, v, 0.0, _MATCH_ONLY))
         return Estimate(0.0, float(self.reference_knee_deg[0]), True, -1, (0.0, 1.0, 0.0), "none",
                         swing_index=self._swing_index)
 
-    def _in_swing_update(self, t: float, v: float) -> Estimate:
-        c = self.config
-        # a false onset (noise at a flat bottom, or while the thigh is still falling): the recent samples'
-        # mean falls below the swing's start by more than the noise allows, early in the swing
-        buf = self._buf
-        k = buf.k
-        q = min(k, self._recent_q)
-        vb = buf.v
-        acc = v
-        for i in range(k - q, k):  # a handful of samples: a loop beats a NumPy slice + sum here
-            acc += vb[i]
-        recent = acc / (q + 1)
-        drop = max(c.restart_drop_deg, self._onset.noise_sigma_deg())
-        if recent < vb[0] - drop and self._progress < c.restart_max_progress:
-            # the thigh fell well below the swing's start early on: that onset was false, restart the search
-            self._in_swing = False
-            self._onset.rearm()
-            return self._pre_onset(t, v)
-        buf.append(t, v)
-        return self._match(t)
-
-    def _match(self, t: float) -> Estimate:
-        c = self.config
-        m, l1, n = self._m, self._l1, self._n
-        updates = self._updates
-        if updates < self._short_first or self._consecutive_above < self._long_consecutive:
-            case = SHORT
-        else:
-            case = LONG
-        self._case = case
-        amp, dk, ncyc, dc = self._ext_args
-        buf = self._buf
-        k = buf.k
-        prepare_cs(buf.t, buf.v, k, n, l1, case, amp, dk, ncyc, dc, self._cs)
-        if self._align_n < c.align_samples and k > self._align_n:
-            # the start value for the t_y alignment: mean of the align_samples raw samples right after the
-            # swing's first one. The first sample is the running minimum, so with noise it is biased low by
-            # the minimum search (about 2 sigma at 1 deg noise, which shifted the whole transform); the next
-            # ones are not selected. Fixed once they have arrived, so the buffer's thinning cannot move it.
-            if k == 1 or not c.align_skip_first:
-                a = min(int(c.align_samples), k)
-                self._align_v = float(np.mean(buf.v[:a]))
-                self._align_n = a
-            else:
-                a = min(int(c.align_samples), k - 1)
-                self._align_v = float(np.mean(buf.v[1:1 + a]))
-                self._align_n = a
-            cs_start = self._align_v
-            if c.ty_shrink_deg > 0:
-                # shrink small start differences toward no translation (they are mostly where the onset
-                # detector and the reference disagree about a flat minimum), keep large ones (an offset
-                # prediction)
-                d = cs_start - self._rs_start
-                cs_start = self._rs_start + d * d * d / (d * d + c.ty_shrink_deg * c.ty_shrink_deg)
-            if c.ty_mode == "none":
-                cs_start = self._rs_start  # t_y keeps the reference's own start (no alignment)
-            self._cs_start = cs_start  # fixed with the alignment, so computed once with it
-        cs_start = self._cs_start
-        rs = self._rs_ext[case]
-        rs_start = self._rs_start
-        elapsed = t - float(buf.t[0])
-        first = updates == 0 or self._prev_elapsed <= 0.0
-        if first:
-            nm0 = 1.0
-        else:
-            # constant-speed prediction of the matched span from the last match (warm start)
-            # (n' itself, not n' - 1, is scaled: a window stuck at n' = 1 on a flat start can then grow)
-            nm0 = self._prev_nm * elapsed / self._prev_elapsed
-            nm0 = min(max(nm0, 1.0), float(m))
-        end_lo, end_hi = l1, l1 + m - 1
-        if case == LONG:
-            # the last match's end predicted forward at constant speed (from the end itself, not from the
-            # window, so this holds whatever the band)
-            e_prev = self._prev_end_pos - l1
-            e_pred = l1 + e_prev * (elapsed / self._prev_elapsed if self._prev_elapsed > 0 else 1.0)
-            e_pred = round(min(max(e_pred, float(l1)), float(l1 + m - 1)))
-            end_lo = max(l1, e_pred - self._long_window)
-            end_hi = min(l1 + m - 1, e_pred + self._long_window)
-        out = self._out
-        if self._grid:
-            self._grid_search(self._cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, self._spec, *self._work,
-                              self._scratch, out)
-        else:
-            first_updates = updates < self._short_first
-            # a coarse window scan on the first updates, and again whenever the last match was poor (the
-            # tracked window can get stuck where a flat start made every window look alike)
-            rescan = first_updates or self._prev_cost > self._rescan_cost
-            coarse = self._coarse_points if rescan else 0
-            scan_points = self._scan_points
-            sy_step, sy_min_step = self._sy_steps_first if first_updates else self._sy_steps_track
-            self._heuristic_search(self._cs, rs, l1, m, cs_start, rs_start, self._prev_sy, nm0,
-                                   self._prev_dty, coarse, 0 if first_updates else scan_points,
-                                   # after a poor match the whole s_y scan runs (a drifted s_y is rescued at
-                                   # once)
-                                   scan_points if rescan else self._scan_per_update,
-                                   updates * self._scan_per_update, sy_step, sy_min_step, end_lo, end_hi,
-                                   self._spec, *self._work, self._scratch, out)
-        self._updates += 1
-        # the search's Match fields, by name (one conversion instead of a NumPy scalar per field)
-        cost, end, s_y, t_y, n_matched, evaluations, _raw, dty, frac = out.tolist()
-        end = int(end)
-        if end < 0 or not math.isfinite(cost):
-            # no admissible end (cannot happen with a sane band; kept so a control loop never sees garbage)
+    def _estimate(self, code: int) -> Estimate:
+        """The :class:`Estimate` of a swing_core call's result."""
+        if code == _NO_MATCH:
             return self._last._replace(valid=True, reason="no match", onset=True, swing_index=self._swing_index)
-        self._prev_sy, self._prev_nm, self._prev_dty = s_y, n_matched, dty
-        self._prev_cost = cost
-        self._prev_end_pos = end + frac
-        self._prev_elapsed = elapsed
-        p = (end + frac - l1) / (m - 1)
-        p = 0.0 if p < 0.0 else (min(p, 1.0))
-        if c.monotone and p < self._progress:
-            p = self._progress
-        self._progress = p
-        self._consecutive_above = self._consecutive_above + 1 if p > c.long_progress_threshold else 0
-        mk = self.reference_knee_deg.size
-        knee = float(self.reference_knee_deg[round(p * (mk - 1))])
-        return Estimate(p, knee, True, end, (t_y, s_y, n_matched / n),
-                        EXTENSION_NAMES[case], "", True, self._swing_index, cost, int(evaluations))
+        p, knee, end, t_y, s_y, s_x, case, cost, evaluations = self._result.tolist()
+        return Estimate(p, knee, True, int(end), (t_y, s_y, s_x), EXTENSION_NAMES[int(case)], "", True,
+                        self._swing_index, cost, int(evaluations))
