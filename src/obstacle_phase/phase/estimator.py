@@ -199,6 +199,7 @@ def prepare_cs(t_buf, v_buf, k, n, l1, case, amplitude, decay_k, num_cycles, dec
  _ALIGN_V, _CS_START, _PROGRESS, _K, _HEADER) = range(58)
 #: what swing_core's result vector holds (what an Estimate needs)
 _RESULT_FIELDS = ("progress", "knee_command_deg", "match_end", "t_y", "s_y", "s_x", "case", "cost", "evaluations")
+_new_tuple = tuple.__new__
 #: swing_core's return codes
 _OK, _RESTART, _NO_MATCH = 0, 1, 2
 #: swing_core's modes: a new in-swing sample (false-onset check, append, match), or match only (the onset's sample,
@@ -646,5 +647,7 @@ class PhaseEstimator:
         if code == _NO_MATCH:
             return self._last._replace(valid=True, reason="no match", onset=True, swing_index=self._swing_index)
         p, knee, end, t_y, s_y, s_x, case, cost, evaluations = self._result.tolist()
-        return Estimate(p, knee, True, int(end), (t_y, s_y, s_x), EXTENSION_NAMES[int(case)], "", True,
-                        self._swing_index, cost, int(evaluations))
+        # every field given, in order: tuple.__new__ skips the NamedTuple's Python-level __new__ (0.14 us
+        # against 0.94, measured: docs/estimator.md)
+        return _new_tuple(Estimate, (p, knee, True, int(end), (t_y, s_y, s_x), EXTENSION_NAMES[int(case)], "", True,
+                                     self._swing_index, cost, int(evaluations)))
