@@ -9,6 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
+torch = pytest.importorskip("torch")
+
 from model_toy import toy_dataset
 
 from obstacle_phase.errors import DataError
@@ -19,8 +22,6 @@ from obstacle_phase.model.data import finish_prediction, from_dataset
 from obstacle_phase.model.predictor import Predictor
 from obstacle_phase.model.single import OneCrossing
 from obstacle_phase.model.train import train_network
-
-torch = pytest.importorskip("torch")
 
 MC = ModelConfig()
 GRU = G.Genome((G.LayerGene("gru", 16, "tanh", 0.0), G.LayerGene("dense", 16, "relu", 0.0)), 2)
