@@ -24,7 +24,9 @@ or ``Predictor.load("model.onnx")`` (which dispatches on the suffix) give the sa
 pre_thigh_deg, leg_length_mm, onset_knee_deg=None) -> (thigh_deg, knee_deg)`` as the torch predictor, with the
 same input checks (:func:`obstacle_phase.model.data.prepare_inputs`). One crossing per call (the controller's
 call) runs on a second session of the same file with the batch axis fixed to 1 and its inputs and output bound
-to preallocated buffers (``run_with_iobinding``); batches run on the dynamic-batch session. Where the time of
+to the preallocated buffers of :class:`~obstacle_phase.model.single.OneCrossing` (``run_with_iobinding``; the
+checks write the inputs straight into them, as for the torch predictor); batches run on the dynamic-batch
+session. Where the time of
 a call goes, and the speedup over torch: docs/control_measurements.md.
 
 Exporter: torch 2.13's TorchScript-based exporter (``torch.onnx.export(..., dynamo=False)``, opset 17) exports
