@@ -36,7 +36,9 @@ minimum, the peak), where a single match cannot tell progress, are bridged by a 
   descent otherwise ran on the motion model to the end of the swing).
 - **Prediction** (constant rate): over dt every cell moves by r dt (linear interpolation between cells), with a
   random walk of ``tracker_progress_diffusion_per_sqrt_s`` sqrt(dt) on p and of
-  ``tracker_rate_diffusion_per_sqrt_s`` sqrt(dt) on log r (to the neighbouring rate rows).
+  ``tracker_rate_diffusion_per_sqrt_s`` sqrt(dt) on log r (to the neighbouring rate rows; applied once the
+  share it moves has accumulated to 4 %: at the defaults every update at 25-50 Hz, every second one at
+  75-125 Hz, every third at 150 Hz; the same variance per second).
 - **Measurement** (the reference as the measurement model). The thigh sample v is Gaussian about
   ``v0 + s (h(p) - h(0))``, h the reference thigh (linear between its samples, flat past 1), with variance
   sigma_noise^2 + k sigma_model^2: sigma_noise estimated online from the pre-onset samples, sigma_model =
@@ -74,6 +76,8 @@ __all__ = ["ProgressTracker"]
 #: a hypothesis (cell or reservoir) whose posterior weight falls below this is dropped (docs/tracker.md: 1e-12
 #: to 1e-5 give the same tuning figures, 1e-4 starts to cost; 1e-5 visits a quarter of the cells 1e-12 does)
 _DROP = 1e-5
+#: the rate random walk's share per application (applied when the accumulated share reaches it)
+_MIX_MIN = 0.04
 
 
 @nb.njit(cache=True, nogil=True)
@@ -360,6 +364,7 @@ class ProgressTracker:
         self._likc, self._ivar, self._isd = np.zeros(n_p), np.zeros(n_p), np.zeros(n_p)
         self._q_p_per_s = (float(c.tracker_progress_diffusion_per_sqrt_s) / step) ** 2 / 2.0
         self._mix_per_s = (float(c.tracker_rate_diffusion_per_sqrt_s) / self._log_step) ** 2 / 2.0
+        self._mix_acc = 0.0
         self._outlier = float(c.tracker_outlier_share)
         self._model_corr_s = float(c.tracker_model_corr_s)
         self._res = np.zeros(1)
@@ -428,6 +433,7 @@ class ProgressTracker:
     def _to_reservoir(self, t: float, v: float) -> None:
         """A new minimum: the swing, if it starts, starts here; every hypothesis back in the reservoir."""
         self._bel[:] = 0.0
+        self._mix_acc = 0.0
         self._lo[:] = self._bel.shape[2]
         self._hi[:] = -1
         self._res[0] = 1.0
@@ -441,9 +447,15 @@ class ProgressTracker:
         sig = self._onset.noise_sigma_deg()
         var_noise = max(sig * sig, 1e-6)
         scale = max(1.0, self._model_corr_s / dt) if dt > 0.0 else 1.0
+        # the rate random walk is applied once its accumulated share reaches _MIX_MIN (module docstring): the
+        # same variance per second for a half or a third of the work at high rates
+        self._mix_acc += self._mix_per_s * dt
+        mix = 0.0
+        if self._mix_acc >= _MIX_MIN:
+            mix, self._mix_acc = min(self._mix_acc, 0.25), 0.0
         return _step(self._bel, self._lo, self._hi, self._res, self._tmp, self._nlo, self._nhi, self._entry,
                      self._rates, self._h_rel, self._var_model, self._amps, dt, self._step, share,
-                     min(self._q_p_per_s * dt, 0.25), min(self._mix_per_s * dt, 0.25), v - self._v0, var_noise,
+                     min(self._q_p_per_s * dt, 0.25), mix, v - self._v0, var_noise,
                      self._outlier, self._out, self._marg, self._quantile, scale, self._likc, self._ivar,
                      self._isd)
 
