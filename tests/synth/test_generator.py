@@ -106,30 +106,22 @@ def test_a_closer_trailing_foot_lowers_trailing_flexion(default_trials, key):
     assert slope_d > 2 * se_d, (key, slope_d, se_d)
 
 
-def test_lead_toe_clearance_is_the_drawn_one_inside_the_configured_band(default_trials):
-    cfg = SynthConfig()
-    for tr in default_trials:
-        p = tr.params
-        # bisection to 30 halvings of the malleolus peak: the solved clearance equals the target to far below 1 mm
-        assert abs(p["lead_toe_clearance_mm"] - p["lead_clearance_target_mm"]) < 1.0
-        assert cfg.lead_clearance_mm_min - 1.0 <= p["lead_toe_clearance_mm"] <= cfg.lead_clearance_mm_max + 1.0
-
-
-def test_trailing_toe_clearance_is_measured_on_the_toe_path(default_trials):
-    # The trailing swing follows real joint curves, so its clearance is an outcome, not solved (and in the
+@pytest.mark.parametrize("role, leg", [("trail", "L"), ("lead", "R")])
+def test_crossing_toe_clearance_is_measured_on_the_toe_path(default_trials, role, leg):
+    # Both crossing swings follow real joint curves, so their clearance is an outcome, not solved (and in the
     # sagittal model it is often negative: a known gap, see the generator docstring). The reported value is
     # the toe's lowest height above the obstacle top while over it (edges interpolated: within 5 mm of the
     # lowest sampled toe height there)
     for tr in default_trials[:8]:
         k = tr.kinematics
-        t0, t1 = tr.params["swings"]["trail"]
+        t0, t1 = tr.params["swings"][role]
         on = (k["t_s"] >= t0) & (k["t_s"] <= t1)
-        toe = k["legs"]["L"]["toe_xz"][on]
+        toe = k["legs"][leg]["toe_xz"][on]
         x0, x1 = k["plan"]["x_near"], k["plan"]["x_far"]
         over = (toe[:, 0] >= x0) & (toe[:, 0] <= x1)
         lowest = toe[over, 1].min() - tr.params["obstacle_height_mm"]
-        assert tr.params["trail_toe_clearance_mm"] <= lowest + 1e-9
-        assert tr.params["trail_toe_clearance_mm"] > lowest - 5.0
+        assert tr.params[f"{role}_toe_clearance_mm"] <= lowest + 1e-9
+        assert tr.params[f"{role}_toe_clearance_mm"] > lowest - 5.0
 
 
 @pytest.mark.xfail(strict=True, reason=(
@@ -141,6 +133,10 @@ def test_trailing_toe_clears_the_obstacle_on_the_default_trials(default_trials):
     assert np.all(c > 0), np.sort(c)[:5]
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 10, known gap: with the real knee/thigh curves on the lead leg too, the sagittal model's lead toe "
+    "passes below the obstacle's top in 16 of the 48 default trials (min -111 mm, median +18 mm; the "
+    "published young-adult clearance needs 37-260 mm more): docs/realism.md, 'Toe clearance'"))
 def test_lead_toe_clears_the_obstacle_on_the_default_trials(default_trials):
     c = np.array([tr.params["lead_toe_clearance_mm"] for tr in default_trials])
     assert np.all(c > 0), np.sort(c)[:5]
@@ -267,11 +263,11 @@ def _values(trials, key):
 
 def test_lead_malleolus_passes_the_obstacle_near_the_published_distance(default_trials):
     # J Sports Sci Med 2014;13:724: the lead lateral malleolus comes within 16-17 cm of the obstacle (mean).
-    # The model solves the toe clearance, not this distance, so it is a check on the foot model: the median
-    # within 5 cm of 16.5 cm, every trial within 10 cm of it (the rigid-foot model's spread, measured)
+    # The lead swing follows real joint curves and its foot path is an outcome (the sagittal model lacks
+    # the out-of-plane and pelvis lift, docs/realism.md): the median nearest approach within 6 cm of 16.5 cm
+    # (measured 11.3 cm; the solved-path model before gave 5 cm with every trial within 10 cm)
     d = _values(default_trials, "lead_malleolus_obstacle_mm")
-    assert abs(np.median(d) - 165.0) < 50.0, np.median(d)
-    assert np.all(np.abs(d - 165.0) < 100.0), (d.min(), d.max())
+    assert abs(np.median(d) - 165.0) < 60.0, np.median(d)
 
 
 def test_trailing_malleolus_passes_the_obstacle_near_the_published_distance(default_trials):
@@ -282,13 +278,14 @@ def test_trailing_malleolus_passes_the_obstacle_near_the_published_distance(defa
 
 
 def test_lead_ankle_peak_stays_within_a_physiological_band_above_the_obstacle(default_trials):
-    # the lead ankle (truth column: height above standing) must rise above the obstacle by about the
-    # lead toe clearance (Sci Rep 2022: 148-184 mm, x young-adult share) but no longer by the 30-40 cm
-    # the rigid-foot model needed (peak 457-679 mm above standing); band: 150-350 mm above the obstacle
+    # the lead ankle (truth column: height above standing) must rise above the obstacle, but no longer by
+    # the 30-40 cm the rigid-foot model needed (peak 457-679 mm above standing). With the real joint curves
+    # the peak is an outcome (measured 66-285 mm above the obstacle; the solved path gave 150-350 mm, the
+    # published toe clearance x young-adult share is 126-156 mm): band 0-350 mm above the obstacle
     h = _values(default_trials, "obstacle_height_mm")
     peak = _values(default_trials, "lead_ankle_peak_mm")
     above = peak - h
-    assert np.all(above > 150.0) and np.all(above < 350.0), (above.min(), above.max())
+    assert np.all(above > 0.0) and np.all(above < 350.0), (above.min(), above.max())
     for tr in default_trials[:5]:  # the parameter is the truth column's maximum
         assert tr.params["lead_ankle_peak_mm"] == tr.truth["ankle_height_mm"].max()
 

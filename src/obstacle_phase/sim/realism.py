@@ -1,9 +1,10 @@
 """How closely the synthetic crossing swings resemble real ones (issue 10, section 3).
 
 Real population: the Xu 2025 crossings (:func:`obstacle_phase.datasets.xu.load_xu_swings`) at each obstacle
-height, both limbs pooled. Xu does not say which limb led and its knee-peak timing does not separate two
-groups (see :mod:`obstacle_phase.datasets.xu`), so the same pooled population stands for both synthetic roles,
-trailing and leading; the table says so in ``real_population``. Subjects AB07 and AB08 are held out of every
+height, both limbs pooled. Xu does not say which limb led, its knee-peak timing does not separate two
+groups (see :mod:`obstacle_phase.datasets.xu`) and the Awinda laps' role labels are too few to assign them
+(:data:`REAL_POPULATION`), so the same pooled population stands for both synthetic roles, trailing and
+leading; the table says so in ``real_population``. Subjects AB07 and AB08 are held out of every
 calibration decision (:data:`HELD_OUT_SUBJECTS`): rows are given for the calibration subjects, the held-out
 ones and all of them (``subjects`` column).
 
@@ -50,8 +51,12 @@ SD_RATIO_RANGE = (0.7, 1.4)
 #: it drew +5.8 deg where 120 trials per height give +1.1 (docs/realism.md). 60 (120 per height, the real
 #: calibration sample is 225 per height) brings that SD below 1 deg.
 SYNTH_TRIALS_PER_SUBJECT = 60
-REAL_POPULATION = ("Xu 2025 crossings at this height, both limbs pooled (Xu does not label roles and its "
-                   "knee-peak timing does not separate two groups; the Awinda laps' role labels are not used)")
+REAL_POPULATION = ("Xu 2025 crossings at this height, both limbs pooled, for both roles: chosen from the data, "
+                   "which do not separate the roles (within a subject and height the two limbs' mean knee-peak "
+                   "timing differs by 0.016 of the swing, SD within a limb 0.017, unimodal; peaks by 5 deg); the "
+                   "Awinda laps' leading and trailing swings (one subject, 5 + 6 crossings, roles from the leg "
+                   "order) differ by 6 / 5 deg mean-curve RMSE (knee / thigh) on another segmentation, too few "
+                   "and too different to assign Xu limbs to roles")
 
 TABLE_COLUMNS = ["height_mm", "role", "subjects", "joint", "measure", "real", "synthetic", "value", "target",
                  "holds", "n_real", "n_synthetic", "real_population"]

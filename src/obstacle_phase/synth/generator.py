@@ -33,28 +33,29 @@ Model
   capped pelvis height, in which case it lands closer (not below ``lead_heel_past_obstacle_min_mm``). The
   trailing foot leaves ``trail_double_support_share_of_cycle`` after the lead landing and lands a trailing
   stride later (at least ``trail_min_step_past_lead_mm`` past the lead foot); the sound foot closes beside it.
-- Trailing swing (the one the method estimates): thigh and knee follow real crossing curves in joint space
-  (``crossing_*_deg_h150/h225/h300``: the mean Xu 2025 curves, below), from the toe-off stance state to the
-  landing stance state, each end's difference from the template fading out over
+- Crossing swings (trailing, the one the method estimates, and lead): thigh and knee follow real crossing
+  curves in joint space (``crossing_*_deg_h150/h225/h300``: the mean Xu 2025 curves, below), from the toe-off
+  stance state to the landing stance state, each end's difference from the template fading out over
   ``crossing_end_share_of_swing`` and C2 quintics joining the stance states over
   ``crossing_blend_share_of_swing``; per trial the knee's and the thigh's excursions are scaled by drawn gains
-  (``crossing_*_gain_sd``, plus ``trail_gain_per_distance_per_mm`` times the foot-obstacle distance) and the
-  time is warped by a drawn shift (``crossing_timing_sd_share``). The foot follows by forward kinematics: its
-  toe clearance is measured, not imposed (see Known limits).
-- Lead (and level) swings: the malleolus follows a planned path: forward, a C2 quintic from the toe-off state
-  (crossing swings have made ``crossing_travel_share_at_mid_swing`` of their travel by mid-swing: the foot is
-  brought ahead of the body, hip-led, before it passes the obstacle); up, C2 quintics through one height
-  peak, reached when the foot's middle is over the obstacle (level steps: at the knee-peak share). The ankle
+  (``crossing_*_gain_sd``, plus, trailing only, ``trail_gain_per_distance_per_mm`` times the foot-obstacle
+  distance) and the time is warped by a drawn shift (``crossing_timing_shift_mean_share`` +-
+  ``crossing_timing_sd_share``). The lead leg, whose heel rise starts from standing, reaches toe-off with its
+  thigh already rising and its knee at 45-55 deg: it takes the template up where the template's knee has
+  that flexion (0.12-0.3 of it) and still gains the template's whole thigh flexion. The foot follows by
+  forward kinematics: both toe clearances are measured, not imposed (see Known limits).
+- Level swings (approach and closing steps): the malleolus follows a planned path: forward, a C2 quintic
+  from the toe-off state; up, C2 quintics through one height peak at the knee-peak share. The ankle
   joint follows its sagittal profile: push-off plantarflexion at toe-off (the stance state), dorsiflexion to
   ``crossing_ankle_deg`` (level: ``swing_ankle_deg``, neutral) by ``dorsiflexed_by_share`` of the swing, held
-  to the thigh-flexion-peak share, then to the flat landing (the trailing swing's ankle too). Hip (thigh) and
+  to the thigh-flexion-peak share, then to the flat landing (the crossing swings' ankle too). Hip (thigh) and
   knee are the inverse kinematics of the path from the pelvis over the middle of the swing, with C2
   joint-space quintics from the toe-off stance state and to the landing stance state at its ends
   (``ik_start/end_share_of_swing``), so every joint curve is continuous with stance and the foot lands
   exactly where placed, flat. The one unknown, the malleolus peak height, is solved by bisection so that the
-  toe tip, computed by forward kinematics with the foot's pitch (shank angle + ankle angle), clears the
-  obstacle by the trial's drawn clearance (level steps: the level-walking minimum toe clearance over
-  mid-swing).
+  toe tip clears the ground by the level-walking minimum toe clearance over mid-swing. (The crossing-path
+  fields, ``crossing_travel_share_at_mid_swing``, ``ankle_peak_*``, ``lead_clearance_*``, are kept for it and
+  for the drawn lead clearance target recorded in ``params``.)
 - Timing: swing time = swing share of the gait cycle x ankle travel / walking speed; the walking speed
   falls with obstacle height as tabled (Sci Rep 2022), scaled between subjects by dynamic similarity
   (Froude: speed ~ sqrt(g * leg length); Hof 1996), with trial-to-trial variability ``speed_cv``. Higher and
@@ -67,7 +68,7 @@ Published values and what each is used for
 - Sci Rep 2022, doi 10.1038/s41598-022-06631-8: crossing speed 0.80/0.70/0.64 m/s at obstacles of
   10/20/30 % of leg length (``speed_table_*``: walking speed -> swing and double-support durations);
   trailing toe clearance 129/134/149 mm and lead toe clearance 148/169/184 mm (``*_clearance_table_mm``:
-  the clearance each swing is solved to, times ``young_adult_clearance_share`` because these are older
+  the drawn clearance targets recorded in ``params`` (no longer solved for: both crossing swings follow real joint curves), times ``young_adult_clearance_share`` because these are older
   adults and young adults clear somewhat less, clipped to the issue's 10-15 cm band for the trailing toe);
   lead stride 135-140 % of leg length (``lead_stride_share_of_leg``, and the trailing limb's ankle travel
   ``trail_stride_share_of_leg``).
@@ -141,10 +142,12 @@ the obstacle with them: the trailing toe passes below the obstacle's top while o
 (toe clearance median -61 mm, 5-95 % -218 / +125 mm, minimum -131 / -242 / -231 mm at obstacles of 150-200 /
 200-250 / 250-300 mm; nearest malleolus approach median 124 mm, published 8-11 cm; what was tried against it:
 docs/realism.md). Nothing downstream reads the trailing foot, but the trailing foot is not a physical crossing. The
-lead swing is still the inverse kinematics of a planned malleolus path (not recalibrated): against the same
-real population it flexes more at the knee (peak knee median 12-21 deg above the real one per height) and
-its thigh segment starts in its heel rise from standing (no early rise the real swings have); its malleolus
-peaks 150-350 mm above the obstacle. The real swing starts at the hip minimum in pre-swing; the synthetic
+lead swing follows the same real curves: its toe passes below the obstacle's top in 16 of the 48 default
+trials (min -111 mm, median +18 mm; the drawn published clearance would need 37-260 mm more height), its
+malleolus peaks 66-285 mm above the obstacle (the network's input, the IMU on that ankle) and passes it at
+11 cm (published 16-17 cm). Against the pooled real population its thigh still lacks the early rise (its
+segment starts in its heel rise from standing, knee already at 45 deg where the real knee is at 18 deg),
+which keeps its knee mean-curve RMSE at 8 deg (docs/realism.md). The real swing starts at the hip minimum in pre-swing; the synthetic
 trailing thigh's minimum is at toe-off, so the synthetic segment holds the template's pre-swing part in the
 air. Keeping the pelvis within a few centimetres needs a shorter crossing step than the published placement
 for most trials (lead heel lands about 15 cm past the obstacle, 28 cm published).
@@ -307,8 +310,8 @@ def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body) -> d
     speed_z, heel_z, trail_c_z, lead_c_z = rng.standard_normal(4)
     stand_pre, stand_post = rng.uniform(-1, 1, 2) * cfg.stand_jitter_s
     share_jitter = rng.standard_normal(8) * cfg.keyframe_share_sd
-    # the trailing swing's knee gain, thigh gain, timing shift
-    crossing_z = rng.standard_normal(3)
+    # the trailing and the lead swing's knee gain, thigh gain, timing shift
+    crossing_z = {"trail": rng.standard_normal(3), "lead": rng.standard_normal(3)}
 
     leg = body.leg_mm
     h_share = height / leg
@@ -394,11 +397,12 @@ def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body) -> d
             k_share = float(np.clip(k_share + share_jitter[2 * k], 0.2, 0.6))
             th_share = float(np.clip(th_share + share_jitter[2 * k + 1], k_share + 0.1, 0.85))
             sw = _Swing(leg_id, kind, t_off, t_land, land_x, k_share, th_share, c, box)
-            if kind == "trail":
-                zk, zt, zs = crossing_z
+            if kind in crossing_z:
+                zk, zt, zs = crossing_z[kind]
                 # a closer trailing foot flexes less (Chou & Draganich 1998): part of the spread is distance
                 d_gain = cfg.trail_gain_per_distance_per_mm * (
-                    dist - 0.5 * (cfg.obstacle_distance_mm_min + cfg.obstacle_distance_mm_max))
+                    dist - 0.5 * (cfg.obstacle_distance_mm_min + cfg.obstacle_distance_mm_max)
+                ) if kind == "trail" else 0.0
                 sw.knee_gain = max(0.5, 1.0 + d_gain + cfg.crossing_knee_gain_sd * zk)
                 sw.thigh_gain = max(0.5, 1.0 + d_gain + cfg.crossing_thigh_gain_sd * zt)
                 # |shift| < 0.25 keeps the warped time monotone (see _crossing_joint_curves)
@@ -633,7 +637,7 @@ def _solve_swing(sw: _Swing, t: np.ndarray, pelvis: np.ndarray, legs: dict, cfg:
         stretch = float(np.max(np.hypot(*(ankle - pelvis[idx]).T)) / reach_max)
         return toe_c, foot_c, (th_s, ka_s, heel, toe, ankle, stretch)
 
-    if sw.kind == "trail":
+    if sw.kind in ("trail", "lead"):
         return _solve_crossing_swing(sw, ts, idx, pelvis, legs, cfg, body, an_s,
                                      (b_th0, b_th1, b_ka0, b_ka1))
     lo, hi = base + body.ankle_height_mm, base + body.ankle_height_mm + cfg.ankle_peak_above_max_mm
@@ -719,7 +723,11 @@ def _solve_crossing_swing(sw: _Swing, ts: np.ndarray, idx: np.ndarray, pelvis: n
              if b_th0[1] > 0 else 0.0)
     ut = u_off + (1.0 - u_off) * uw
     knee_t = np.deg2rad(_template_curve_deg(knee_knots, ut, sw.knee_gain))
-    thigh_t = np.deg2rad(_template_curve_deg(thigh_knots, ut, sw.thigh_gain))
+    # a swing that takes the template up late (u_off > 0) still gains the template's whole thigh flexion
+    # from its start (the real swings' peak gain, 60-73 deg at 150-300 mm), not only what is left after u_off
+    thigh_peak = float(np.max(thigh_knots)) - float(thigh_knots[0])
+    thigh_left = float(np.max(thigh_knots)) - _template_curve_deg(thigh_knots, np.array([u_off]), 1.0)[0]
+    thigh_t = np.deg2rad(_template_curve_deg(thigh_knots, ut, sw.thigh_gain * thigh_peak / max(thigh_left, 1.0)))
     # the stance states differ from the template's ends (the thigh by the pelvis offset, the knee by the
     # model's stance flexion): each end's difference fades out over crossing_end_share_of_swing, so the
     # middle of the swing is the template's
