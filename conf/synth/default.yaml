@@ -287,6 +287,11 @@ crossing_thigh_gain_sd: 0.13
 # magnitude: modelling choice, per mm from the middle of the configured distance range); with the residual SDs
 # above the trailing gains' total spread is about 0.10 (knee) and 0.15 (thigh)
 trail_gain_per_distance_per_mm: 0.0012
+# as crossing_knee_gain_sd for the lead swing, which has no distance term: calibrated on the same between-
+# trial SD envelopes (see the generator docstring)
+lead_knee_gain_sd: 0.12
+# as crossing_thigh_gain_sd for the lead swing (see lead_knee_gain_sd)
+lead_thigh_gain_sd: 0.16
 # SD of the trailing swing's timing shift, share of the swing (see crossing_knee_gain_sd)
 crossing_timing_sd_share: 0.025
 # mean of the crossing swings' timing shift, share of the swing (negative: peaks later). The real swings' per-
@@ -305,6 +310,18 @@ crossing_end_share_of_swing: 0.2
 crossing_toe_off_share_max: 0.3
 # heel rise (terminal stance + pre-swing) as share of the cycle (Perry & Burnfield 2010: 31 -> 62 %)
 heel_rise_share_of_cycle: 0.31
+# heel rise of the lead leg before its crossing swing, share of the cycle: that leg starts from standing (gait
+# initiation), so its pre-swing is the heel rise alone; calibrated on the Xu 2025 crossings (AB01-AB06: knee
+# 18 deg at the hip minimum, toe-off at 0.16 of the swing, thigh rising from its minimum at once); 0.31
+# (heel_rise_share_of_cycle) left the thigh flat while the knee flexed to 45 deg
+lead_heel_rise_share_of_cycle: 0.12
+# the lead thigh rises from its minimum already in its heel rise (by 20-25 deg, the real swings 9-10 deg to
+# toe-off); this share of that rise is counted against the template's thigh gain when the swing takes the
+# template up (1: the gain from the minimum is the template's; 0: the template's remaining excursion
+# unscaled). Modelling choice calibrated on the Xu 2025 AB01-AB06 lead rows: 0.89 keeps both the offset-free
+# thigh RMSE (<= 4 deg) and the thigh peak above the swing's start (+-4 deg) within target at 150 mm, where
+# they pull in opposite directions
+lead_stance_rise_counted_share: 0.89
 # foot pitch at toe-off (heel raised about the toe during pre-swing; negative = heel up)
 toe_off_foot_pitch_deg: -55.0
 # knee flexion of the straight stance leg: the Xu 2025 crossings' knee at heel strike (mean 9.3-10.7 deg at

@@ -342,6 +342,13 @@ class SynthConfig:
             "1998; magnitude: modelling choice, per mm from the middle of the configured distance range); "
             "with the residual SDs above the trailing gains' total spread is about 0.10 (knee) and 0.15 "
             "(thigh)")
+    lead_knee_gain_sd: float = param(
+        0.12, ge=0.0, le=1e6,
+        doc="as crossing_knee_gain_sd for the lead swing, which has no distance term: calibrated on the same "
+            "between-trial SD envelopes (see the generator docstring)")
+    lead_thigh_gain_sd: float = param(
+        0.16, ge=0.0, le=1e6,
+        doc="as crossing_thigh_gain_sd for the lead swing (see lead_knee_gain_sd)")
     crossing_timing_sd_share: float = param(
         0.025, ge=0.0, le=1e6,
         doc="SD of the trailing swing's timing shift, share of the swing (see crossing_knee_gain_sd)")
@@ -367,6 +374,21 @@ class SynthConfig:
         0.31, gt=0.0, lt=1.0,
         doc="heel rise (terminal stance + pre-swing) as share of the cycle (Perry & Burnfield 2010: 31 -> 62 "
             "%)")
+    lead_heel_rise_share_of_cycle: float = param(
+        0.12, gt=0.0, lt=1.0,
+        doc="heel rise of the lead leg before its crossing swing, share of the cycle: that leg starts from "
+            "standing (gait initiation), so its pre-swing is the heel rise alone; calibrated on the Xu 2025 "
+            "crossings (AB01-AB06: knee 18 deg at the hip minimum, toe-off at 0.16 of the swing, thigh rising "
+            "from its minimum at once); 0.31 (heel_rise_share_of_cycle) left the thigh flat while the knee "
+            "flexed to 45 deg")
+    lead_stance_rise_counted_share: float = param(
+        0.89, ge=0.0, le=1.0,
+        doc="the lead thigh rises from its minimum already in its heel rise (by 20-25 deg, the real swings 9-10 "
+            "deg to toe-off); this share of that rise is counted against the template's thigh gain when the "
+            "swing takes the template up (1: the gain from the minimum is the template's; 0: the template's "
+            "remaining excursion unscaled). Modelling choice calibrated on the Xu 2025 AB01-AB06 lead rows: "
+            "0.89 keeps both the offset-free thigh RMSE (<= 4 deg) and the thigh peak above the swing's start "
+            "(+-4 deg) within target at 150 mm, where they pull in opposite directions")
     toe_off_foot_pitch_deg: float = param(
         -55.0, gt=-90.0, le=0.0,
         doc="foot pitch at toe-off (heel raised about the toe during pre-swing; negative = heel up)")

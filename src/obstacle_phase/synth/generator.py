@@ -40,10 +40,14 @@ Model
   ``crossing_blend_share_of_swing``; per trial the knee's and the thigh's excursions are scaled by drawn gains
   (``crossing_*_gain_sd``, plus, trailing only, ``trail_gain_per_distance_per_mm`` times the foot-obstacle
   distance) and the time is warped by a drawn shift (``crossing_timing_shift_mean_share`` +-
-  ``crossing_timing_sd_share``). The lead leg, whose heel rise starts from standing, reaches toe-off with its
-  thigh already rising and its knee at 45-55 deg: it takes the template up where the template's knee has
-  that flexion (0.12-0.3 of it) and still gains the template's whole thigh flexion. The foot follows by
-  forward kinematics: both toe clearances are measured, not imposed (see Known limits).
+  ``crossing_timing_sd_share``). The lead leg starts from standing (gait initiation): its pre-swing is a
+  heel rise of ``lead_heel_rise_share_of_cycle`` (0.12 of the cycle, not 0.31: with the longer one its thigh
+  stayed flat while its knee flexed to 45 deg, the real swings' knee is at 18 deg at the hip minimum and the
+  thigh rises at once); it reaches toe-off with its thigh already rising and its knee at 50-55 deg, takes the
+  template up where the template's knee has that flexion, and gains the template's thigh flexion from its
+  stance minimum (``lead_stance_rise_counted_share`` of the stance rise counted); its gains have their own
+  SDs (``lead_*_gain_sd``, no distance term). The foot follows by forward kinematics: both toe clearances
+  are measured, not imposed (see Known limits).
 - Level swings (approach and closing steps): the malleolus follows a planned path: forward, a C2 quintic
   from the toe-off state; up, C2 quintics through one height peak at the knee-peak share. The ankle
   joint follows its sagittal profile: push-off plantarflexion at toe-off (the stance state), dorsiflexion to
@@ -96,7 +100,8 @@ Published values and what each is used for
   (knee 0.07 + distance, thigh 0.13 + distance) and the timing SD (0.025 of the swing, the real knee-peak
   timing SD 0.023-0.034; mean shift ``crossing_timing_shift_mean_share`` -0.015: the real per-trial median
   peaks, knee 0.51-0.52, thigh 0.65-0.68 of the swing, come later than the mean curves') give between-trial SD envelopes 0.8-1.0 x the real ones (knee 7.3 / 7.8 / 8.4 deg,
-  thigh minus its trial mean 3.0 / 4.1 / 5.1 deg); ``stance_knee_min_deg`` = 10: the real knee flexion at
+  thigh minus its trial mean 3.0 / 4.1 / 5.1 deg; the lead swing, without the distance term: knee 0.12,
+  thigh 0.16, SD ratios 0.80-0.92 / 0.87-1.25, the lead rows of the same table); ``stance_knee_min_deg`` = 10: the real knee flexion at
   heel strike (mean 9.3 / 10.5 / 10.7 deg). Measured against them: ``obstacle_phase.sim.realism``
   (``results/tables/realism.csv``). Huang et al. also report that the swing lengthens with height.
 - Moosabhoy & Gard 2006: level-walking minimum toe clearance 1.9 cm (``level_min_toe_clearance_mm``, the
@@ -142,12 +147,12 @@ the obstacle with them: the trailing toe passes below the obstacle's top while o
 (toe clearance median -61 mm, 5-95 % -218 / +125 mm, minimum -131 / -242 / -231 mm at obstacles of 150-200 /
 200-250 / 250-300 mm; nearest malleolus approach median 124 mm, published 8-11 cm; what was tried against it:
 docs/realism.md). Nothing downstream reads the trailing foot, but the trailing foot is not a physical crossing. The
-lead swing follows the same real curves: its toe passes below the obstacle's top in 16 of the 48 default
-trials (min -111 mm, median +18 mm; the drawn published clearance would need 37-260 mm more height), its
-malleolus peaks 66-285 mm above the obstacle (the network's input, the IMU on that ankle) and passes it at
-11 cm (published 16-17 cm). Against the pooled real population its thigh still lacks the early rise (its
-segment starts in its heel rise from standing, knee already at 45 deg where the real knee is at 18 deg),
-which keeps its knee mean-curve RMSE at 8 deg (docs/realism.md). The real swing starts at the hip minimum in pre-swing; the synthetic
+lead swing follows the same real curves and its foot reaches the obstacle late (toe over it at 0.5-0.86 of
+the swing, highest at 0.35-0.45): its toe passes below the obstacle's top in 44 of the 48 default trials
+(median -137 / -159 / -90 mm at 150-200 / 200-250 / 250-300 mm), its malleolus (the network's input, the
+IMU on that ankle) enters the obstacle's side-view rectangle in 36 and peaks 255-673 mm above standing
+(docs/realism.md). Its thigh rises 3.7-4.8 x as fast as the real one over the first 10 % of its segment (a
+sharp minimum in the short heel rise). The real swing starts at the hip minimum in pre-swing; the synthetic
 trailing thigh's minimum is at toe-off, so the synthetic segment holds the template's pre-swing part in the
 air. Keeping the pelvis within a few centimetres needs a shorter crossing step than the published placement
 for most trials (lead heel lands about 15 cm past the obstacle, 28 cm published).
@@ -403,8 +408,10 @@ def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body) -> d
                 d_gain = cfg.trail_gain_per_distance_per_mm * (
                     dist - 0.5 * (cfg.obstacle_distance_mm_min + cfg.obstacle_distance_mm_max)
                 ) if kind == "trail" else 0.0
-                sw.knee_gain = max(0.5, 1.0 + d_gain + cfg.crossing_knee_gain_sd * zk)
-                sw.thigh_gain = max(0.5, 1.0 + d_gain + cfg.crossing_thigh_gain_sd * zt)
+                sd_k, sd_t = ((cfg.crossing_knee_gain_sd, cfg.crossing_thigh_gain_sd) if kind == "trail"
+                              else (cfg.lead_knee_gain_sd, cfg.lead_thigh_gain_sd))
+                sw.knee_gain = max(0.5, 1.0 + d_gain + sd_k * zk)
+                sw.thigh_gain = max(0.5, 1.0 + d_gain + sd_t * zt)
                 # |shift| < 0.25 keeps the warped time monotone (see _crossing_joint_curves)
                 sw.timing_shift = float(np.clip(cfg.crossing_timing_shift_mean_share
                                                    + cfg.crossing_timing_sd_share * zs, -0.15, 0.15))
@@ -439,8 +446,8 @@ def _stance_feet(t: np.ndarray, plan: dict, cfg: SynthConfig, body: _Body) -> di
             pitch[on] = 0.0
             if sw is not None:
                 # heel rise (terminal stance + pre-swing): the foot rotates about its toe tip until toe-off
-                t_ds0 = max(t_prev_land + 1e-9, t_lift - cfg.heel_rise_share_of_cycle
-                            * (sw.t_land_s - sw.t_off_s) / cfg.swing_share_of_cycle)
+                rise = cfg.lead_heel_rise_share_of_cycle if sw.kind == "lead" else cfg.heel_rise_share_of_cycle
+                t_ds0 = max(t_prev_land + 1e-9, t_lift - rise * (sw.t_land_s - sw.t_off_s) / cfg.swing_share_of_cycle)
                 pre = on & (t >= t_ds0)
                 u = (t[pre] - t_ds0) / (t_lift - t_ds0)
                 psi = pitch_off * _heel_rise_profile(u)
@@ -723,11 +730,19 @@ def _solve_crossing_swing(sw: _Swing, ts: np.ndarray, idx: np.ndarray, pelvis: n
              if b_th0[1] > 0 else 0.0)
     ut = u_off + (1.0 - u_off) * uw
     knee_t = np.deg2rad(_template_curve_deg(knee_knots, ut, sw.knee_gain))
-    # a swing that takes the template up late (u_off > 0) still gains the template's whole thigh flexion
-    # from its start (the real swings' peak gain, 60-73 deg at 150-300 mm), not only what is left after u_off
-    thigh_peak = float(np.max(thigh_knots)) - float(thigh_knots[0])
-    thigh_left = float(np.max(thigh_knots)) - _template_curve_deg(thigh_knots, np.array([u_off]), 1.0)[0]
-    thigh_t = np.deg2rad(_template_curve_deg(thigh_knots, ut, sw.thigh_gain * thigh_peak / max(thigh_left, 1.0)))
+    thigh_gain = sw.thigh_gain
+    if u_off > 0:
+        # the stance already raised the thigh from its minimum (in the heel rise) by `rise`: the swing adds
+        # what makes the gain from that minimum the template's (times the drawn gain), with
+        # lead_stance_rise_counted_share of that rise counted (see the config field)
+        i0 = int(idx[0])
+        lo = max(0, i0 - round(cfg.lead_heel_rise_share_of_cycle * (t1 - t0) / cfg.swing_share_of_cycle / dt))
+        rise = float(np.rad2deg(th[i0] - np.nanmin(th[lo:i0 + 1])))
+        t_pk = float(np.max(thigh_knots)) - float(thigh_knots[0])
+        t_left = float(np.max(thigh_knots)) - _template_curve_deg(thigh_knots, np.array([u_off]), 1.0)[0]
+        thigh_gain = max(0.3, (sw.thigh_gain * t_pk - cfg.lead_stance_rise_counted_share * rise)
+                         / max(t_left, 1.0))
+    thigh_t = np.deg2rad(_template_curve_deg(thigh_knots, ut, thigh_gain))
     # the stance states differ from the template's ends (the thigh by the pelvis offset, the knee by the
     # model's stance flexion): each end's difference fades out over crossing_end_share_of_swing, so the
     # middle of the swing is the template's
