@@ -200,12 +200,15 @@ def test_events_come_in_the_order_segmentation_relies_on(default_trials):
         th, ka, ts = t["thigh_deg"].to_numpy(), t["knee_deg"].to_numpy(), t["t_s"].to_numpy()
         seg = e["trail_knee_min_t_s"] - e["trail_thigh_min_t_s"]
         # the thigh falls over the 20 % pre-angle window before its minimum (METHOD section 3): by more than
-        # 1 deg, and strictly over all but the window's first tenth (there the crest of the small rise the
-        # trailing heel rise makes just before the lead landing may sit: measured < 0.03 deg per frame)
+        # 1 deg, and strictly over all but the window's first fifth (there the crest of the small rise the
+        # trailing heel rise makes just before the lead landing may sit: < 0.03 deg per frame with the old
+        # fixed swing durations; a trailing swing drawn 14-19 % longer than its speed and travel give
+        # (trail_swing_duration_cv) stretches the window back to 0.01-0.02 s before the lead landing:
+        # measured up to 0.077 deg per frame, in its first two frames)
         pre = np.flatnonzero((ts >= e["trail_thigh_min_t_s"] - 0.2 * seg) & (ts <= e["trail_thigh_min_t_s"]))
         d = np.diff(th[pre])
         assert th[pre[0]] - th[pre[-1]] > 1.0
-        assert np.all(d[len(d) // 10:] < 0) and d.max() < 0.03, d.max()
+        assert np.all(d[len(d) // 5:] < 0) and d.max() < 0.1, d.max()
         # then rises to a flexion peak well above it and falls again
         target = (ts >= e["trail_thigh_min_t_s"]) & (ts <= e["trail_knee_min_t_s"])
         assert th[target].max() > th[target][0] + 30 and th[target][-1] < th[target].max() - 10

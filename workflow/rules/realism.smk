@@ -10,6 +10,8 @@ if XU_WORKBOOKS:
         input:
             xu_root=P.XU_ROOT,
             workbooks=XU_WORKBOOKS,
+            # the Awinda laps, when present: swing durations (none on a machine without them)
+            awinda=P.awinda_files(),
         output:
             table=report(
                 P.REALISM_CSV, caption="../report/realism_table.rst", category="Tables"
@@ -29,7 +31,12 @@ if XU_WORKBOOKS:
             mem_mb=1500,
             runtime=10,
         params:
-            **stage("synth", "plot", data=["subjects"]),
+            **stage(
+                "synth",
+                "plot",
+                data=["subjects"],
+                real=[k for k in section_dict(CFG, "real") if k.startswith("awinda_")],
+            ),
             seed=SEED,
         script:
             "../scripts/realism.py"

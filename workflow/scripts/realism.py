@@ -6,10 +6,18 @@ from obstacle_phase.workflow_io import stage_main
 
 
 def main(run):
+    import pandas as pd
+
     from obstacle_phase.config import DataConfig, PlotConfig
     from obstacle_phase.datasets.xu import load_xu_swings
     from obstacle_phase.figures.realism import plot_realism
-    from obstacle_phase.sim.realism import realism_table
+    from obstacle_phase.sim.realism import (
+        SYNTH_TRIALS_PER_SUBJECT,
+        awinda_durations,
+        duration_rows,
+        realism_table,
+        synthetic_durations,
+    )
     from obstacle_phase.synth.config import SynthConfig
 
     xu = load_xu_swings(Path(run.input.xu_root))
@@ -17,6 +25,18 @@ def main(run):
     table, curves = realism_table(xu, run.cfg("synth", SynthConfig), run.cfg("data", DataConfig).subjects,
                                   seed=run.seed, progress=lambda h: bar.update(1))
     bar.close()
+    awinda = [str(f) for f in run.input.awinda]
+    if awinda:  # swing durations against the Awinda laps' (issue 10, section 3), when that dataset is present
+        from obstacle_phase.io.awinda import load_awinda_session, sagittal_angles
+        from obstacle_phase.sim.config import RealConfig
+
+        mapping = next(f for f in awinda if f.endswith(".xml"))
+        session = Path(next(f for f in awinda if f.endswith(".txt"))).parent
+        real = awinda_durations(sagittal_angles(load_awinda_session(session, mapping)), run.cfg("real", RealConfig))
+        synth_cfg = run.cfg("synth", SynthConfig)
+        synth = synthetic_durations(synth_cfg, run.cfg("data", DataConfig).subjects, SYNTH_TRIALS_PER_SUBJECT,
+                                    seed=run.seed)
+        table = pd.concat([table, duration_rows(real, synth, f"awinda {session.name}")], ignore_index=True)
     table.to_csv(run.output.table, index=False)
     plot_realism(curves, run.cfg("plot", PlotConfig), Path(run.output.png))
 

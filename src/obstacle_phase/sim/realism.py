@@ -198,3 +198,73 @@ def realism_table(xu: pd.DataFrame, cfg: SynthConfig, subjects: Sequence, seed: 
         if progress is not None:
             progress(h)
     return pd.DataFrame(rows, columns=TABLE_COLUMNS), curves
+
+
+# --------------------------------------------------------------------------- swing durations (Awinda laps)
+
+#: the duration rows pool every obstacle height (``height_mm`` 0): the Awinda laps' heights (H1-H3) are not
+#: aligned to the crossings, the synthetic ones are drawn as configured
+DURATION_HEIGHT_MM = 0
+#: the CV ratio's target, as the SD envelope ratio's
+DURATION_CV_RATIO_RANGE = SD_RATIO_RANGE
+#: the mean's tolerance, in standard errors of the real mean
+DURATION_MEAN_TOL_SE = 2.0
+DURATION_POPULATION = ("Awinda laps (awinda-obstacle-laps, Data/Awinda IMUs/Test 4: one subject, 40 Hz, heights "
+                       "H1-H3 pooled), crossing swings found by obstacle_phase.sim.real.detect_awinda_crossings "
+                       "(thigh minimum to knee minimum, as the Xu segment), roles from the leg order of each "
+                       "pass; nothing held out (11 crossings)")
+
+
+def synthetic_durations(cfg: SynthConfig, subjects: Sequence, n_per_subject: int, seed: int) -> dict:
+    """Synthetic swing durations (target segment: thigh minimum to knee minimum, s) per role, obstacle heights
+    drawn as configured. Trial ``i`` of subject ``s`` draws from ``stage_rng(seed, "realism", "duration", s.id,
+    i)``."""
+    from obstacle_phase.synth.generator import simulate
+
+    out = {role: [] for role in ROLES}
+    for subject in subjects:
+        for i in range(n_per_subject):
+            sim = simulate(subject, cfg, stage_rng(seed, "realism", "duration", subject.id, i))
+            t = sim["t_s"]
+            swings = {s.kind: s for s in sim["plan"]["swings"]}
+            for role, leg, kind, t_from in (("trailing", "L", "trail", swings["lead"].t_land_s),
+                                            ("leading", "R", "lead", swings["approach"].t_land_s)):
+                summ = sim["summary"][kind]
+                t0, t1 = _segment(t, np.rad2deg(sim["legs"][leg]["theta"]), np.rad2deg(sim["legs"][leg]["kappa"]),
+                                  t_from, summ["t_thigh_peak_s"], summ["t_knee_peak_s"])
+                out[role].append(t1 - t0)
+    return {role: np.array(v) for role, v in out.items()}
+
+
+def awinda_durations(angles: pd.DataFrame, real_cfg) -> dict:
+    """Real swing durations (s) per role of the Awinda crossings in ``angles``
+    (:func:`obstacle_phase.io.awinda.sagittal_angles`), found as the real-crossing experiment finds them."""
+    from obstacle_phase.sim.real import detect_awinda_crossings
+
+    crossings = detect_awinda_crossings(angles, real_cfg)
+    return {role: np.array([c.end_t_s - c.onset_t_s for c in crossings if c.role == role]) for role in ROLES}
+
+
+def duration_rows(real: dict, synth: dict, subjects: str) -> pd.DataFrame:
+    """Rows (:data:`TABLE_COLUMNS`) comparing swing durations per role: ``swing_duration_mean_s`` (target:
+    within :data:`DURATION_MEAN_TOL_SE` standard errors of the real mean) and ``swing_duration_cv`` (synthetic
+    / real coefficient of variation between trials, target :data:`DURATION_CV_RATIO_RANGE`)."""
+    rows = []
+    for role in ROLES:
+        r, s = np.asarray(real[role], float), np.asarray(synth[role], float)
+        if len(r) < 2 or len(s) < 2:
+            continue
+        tol = DURATION_MEAN_TOL_SE * r.std(ddof=1) / np.sqrt(len(r))
+        base = {"height_mm": DURATION_HEIGHT_MM, "role": role, "subjects": subjects, "joint": "swing",
+                "n_real": len(r), "n_synthetic": len(s), "real_population": DURATION_POPULATION}
+        diff = float(s.mean() - r.mean())
+        rows.append(base | {"measure": "swing_duration_mean_s", "real": float(r.mean()),
+                            "synthetic": float(s.mean()), "value": diff,
+                            "target": f"|synthetic - real| <= {tol:.3f} ({DURATION_MEAN_TOL_SE:g} SE)",
+                            "holds": abs(diff) <= tol})
+        rcv, scv = r.std(ddof=1) / r.mean(), s.std(ddof=1) / s.mean()
+        lo, hi = DURATION_CV_RATIO_RANGE
+        rows.append(base | {"measure": "swing_duration_cv", "real": float(rcv), "synthetic": float(scv),
+                            "value": float(scv / rcv), "target": f"{lo:g}-{hi:g} x real",
+                            "holds": lo <= scv / rcv <= hi})
+    return pd.DataFrame(rows, columns=TABLE_COLUMNS)

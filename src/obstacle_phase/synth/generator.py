@@ -60,7 +60,8 @@ Model
   toe tip clears the ground by the level-walking minimum toe clearance over mid-swing. (The crossing-path
   fields, ``crossing_travel_share_at_mid_swing``, ``ankle_peak_*``, ``lead_clearance_*``, are kept for it and
   for the drawn lead clearance target recorded in ``params``.)
-- Timing: swing time = swing share of the gait cycle x ankle travel / walking speed; the walking speed
+- Timing: swing time = swing share of the gait cycle x ankle travel / walking speed (the trailing swing's
+  times a drawn factor 1 +- ``trail_swing_duration_cv``); the walking speed
   falls with obstacle height as tabled (Sci Rep 2022), scaled between subjects by dynamic similarity
   (Froude: speed ~ sqrt(g * leg length); Hof 1996), with trial-to-trial variability ``speed_cv``. Higher and
   longer obstacles give longer swings; a closer trailing foot a shorter trailing swing (shorter travel).
@@ -104,6 +105,14 @@ Published values and what each is used for
   thigh 0.16, SD ratios 0.80-0.92 / 0.87-1.25, the lead rows of the same table); ``stance_knee_min_deg`` = 10: the real knee flexion at
   heel strike (mean 9.3 / 10.5 / 10.7 deg). Measured against them: ``obstacle_phase.sim.realism``
   (``results/tables/realism.csv``). Huang et al. also report that the swing lengthens with height.
+- Awinda laps (awinda-obstacle-laps, github.com/ehsansharafianm/imu-obstacle-crossing-analysis @ 8c106b3,
+  ``Data/Awinda IMUs/Test 4``: one subject, 11 crossing swings found by
+  ``obstacle_phase.sim.real.detect_awinda_crossings``, roles from the leg order; nothing held out): swing
+  (thigh minimum to knee minimum) 0.86 s, SD 0.068 (CV 7.9 %), leading, n = 5; 0.90 s, SD 0.141 (CV 15.7
+  %), trailing, n = 6. The model's lead swing matches (0.88 s, CV 7.7 %); its trailing swing varies by
+  ``trail_swing_duration_cv`` beyond speed and travel (CV 13.2 %, from 7.2 %) but stays shorter (0.70 s):
+  lengthening it lands the trailing foot later with the pelvis further ahead and broke the calibrated
+  trailing shape (docs/realism.md). Measured: the ``swing`` rows of ``results/tables/realism.csv``.
 - Moosabhoy & Gard 2006: level-walking minimum toe clearance 1.9 cm (``level_min_toe_clearance_mm``, the
   approach and closing steps).
 - Perry & Burnfield 2010 (Gait Analysis, 2nd ed.): swing 40 % and each double support 10 % of the cycle
@@ -250,6 +259,8 @@ class _Swing:
     knee_gain: float = 1.0
     thigh_gain: float = 1.0
     timing_shift: float = 0.0
+    #: the trailing swing's drawn duration factor (its heel rise keeps the unscaled cycle's length)
+    duration_factor: float = 1.0
 
 
 def _snap(t: float, dt: float) -> float:
@@ -317,6 +328,8 @@ def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body) -> d
     share_jitter = rng.standard_normal(8) * cfg.keyframe_share_sd
     # the trailing and the lead swing's knee gain, thigh gain, timing shift
     crossing_z = {"trail": rng.standard_normal(3), "lead": rng.standard_normal(3)}
+    # the trailing swing's duration factor (between-trial variability beyond speed and travel)
+    trail_duration_z = float(rng.standard_normal())
 
     leg = body.leg_mm
     h_share = height / leg
@@ -392,6 +405,10 @@ def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body) -> d
         t_prev = t_move
         for k, (leg_id, kind, land_x, travel, v, box, c, k_share, th_share, pelvis_at_land) in enumerate(steps):
             t_sw = cfg.swing_share_of_cycle * travel / 1000.0 / v
+            factor = 1.0
+            if kind == "trail":  # calibrated on the Awinda laps' trailing swings (see the module docstring)
+                factor = float(np.clip(1.0 + cfg.trail_swing_duration_cv * trail_duration_z, 0.5, 1.5))
+                t_sw *= factor
             # the trailing foot leaves a full double support after the lead landing (the balanced lead
             # landing comes late in the step, so the trailing landing waits for it)
             ds_s = max(cfg.trail_double_support_share_of_cycle * t_sw / cfg.swing_share_of_cycle,
@@ -401,7 +418,7 @@ def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body) -> d
             t_off = _snap(max(t_land - t_sw, t_prev + ds_s), dt)
             k_share = float(np.clip(k_share + share_jitter[2 * k], 0.2, 0.6))
             th_share = float(np.clip(th_share + share_jitter[2 * k + 1], k_share + 0.1, 0.85))
-            sw = _Swing(leg_id, kind, t_off, t_land, land_x, k_share, th_share, c, box)
+            sw = _Swing(leg_id, kind, t_off, t_land, land_x, k_share, th_share, c, box, duration_factor=factor)
             if kind in crossing_z:
                 zk, zt, zs = crossing_z[kind]
                 # a closer trailing foot flexes less (Chou & Draganich 1998): part of the spread is distance
@@ -447,7 +464,8 @@ def _stance_feet(t: np.ndarray, plan: dict, cfg: SynthConfig, body: _Body) -> di
             if sw is not None:
                 # heel rise (terminal stance + pre-swing): the foot rotates about its toe tip until toe-off
                 rise = cfg.lead_heel_rise_share_of_cycle if sw.kind == "lead" else cfg.heel_rise_share_of_cycle
-                t_ds0 = max(t_prev_land + 1e-9, t_lift - rise * (sw.t_land_s - sw.t_off_s) / cfg.swing_share_of_cycle)
+                cycle_s = (sw.t_land_s - sw.t_off_s) / sw.duration_factor / cfg.swing_share_of_cycle
+                t_ds0 = max(t_prev_land + 1e-9, t_lift - rise * cycle_s)
                 pre = on & (t >= t_ds0)
                 u = (t[pre] - t_ds0) / (t_lift - t_ds0)
                 psi = pitch_off * _heel_rise_profile(u)
