@@ -107,11 +107,8 @@ def test_baselines_on_the_default_trials_are_worse_than_the_estimator_but_sane()
     assert rmse["portrait"] < 0.25, rmse
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 10: on the generator's real-shaped trailing swings (the Xu 2025 mean crossing curves) the thigh "
-    "phase portrait beats the paper's estimator on the noise-free default test trials: progress RMSE 0.76 % "
-    "against 0.88 % (measured at ef0c611), as on the real crossings (issue 10). Reported, not hidden; left "
-    "for the estimator's owner"))
 def test_the_phase_portrait_baseline_is_worse_than_the_estimator_on_the_default_trials():
+    # with the trailing swing durations drawn as the Awinda laps vary (issue 10) the portrait is worse again:
+    # 1.44 % against 0.87 % progress RMSE (it was a strict xfail at 0.76 % vs 0.88 % with the fixed durations)
     rmse = _default_trial_rmse()
     assert rmse["dtw"] < rmse["portrait"], rmse
