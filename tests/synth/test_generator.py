@@ -126,7 +126,7 @@ def test_crossing_toe_clearance_is_measured_on_the_toe_path(default_trials, role
 
 @pytest.mark.xfail(strict=True, reason=(
     "issue 10, known gap: with the real trailing knee/thigh curves the sagittal model's trailing toe passes "
-    "below the obstacle's top in 35 of the 48 default trials (min -242 mm, median -61 mm at ef0c611); the "
+    "below the obstacle's top in 36 of the 48 default trials (min -248 mm, median -65 mm); the "
     "mechanisms measured and why none landed: docs/realism.md, 'Toe clearance'"))
 def test_trailing_toe_clears_the_obstacle_on_the_default_trials(default_trials):
     c = np.array([tr.params["trail_toe_clearance_mm"] for tr in default_trials])
@@ -136,7 +136,7 @@ def test_trailing_toe_clears_the_obstacle_on_the_default_trials(default_trials):
 @pytest.mark.xfail(strict=True, reason=(
     "issue 10, known gap: with the real knee/thigh curves on the lead leg too, the sagittal model's lead foot "
     "reaches the obstacle late (toe over it at 0.5-0.86 of the swing, its highest at 0.35-0.45): the lead toe "
-    "passes below the obstacle's top in 44 of the 48 default trials (median -137 / -159 / -90 mm at "
+    "passes below the obstacle's top in 43 of the 48 default trials (median -142 / -156 / -90 mm at "
     "150-200 / 200-250 / 250-300 mm), the malleolus enters the obstacle's side-view rectangle in 36, its peak "
     "stays below the obstacle's top in 1: docs/realism.md, 'Toe clearance'"))
 def test_lead_foot_clears_the_obstacle_on_the_default_trials(default_trials):

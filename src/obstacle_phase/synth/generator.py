@@ -152,13 +152,13 @@ random-walk drift, the trailing clearance-per-distance magnitude.
 Known limits (measured over the default 48 trials; see the tests and the realism table). The trailing
 swing's joint curves are the real ones, but the sagittal model (no pelvic elevation, hip abduction or
 circumduction, a pelvis already past the obstacle when the trailing foot leaves) does not carry the foot over
-the obstacle with them: the trailing toe passes below the obstacle's top while over it in 35 of the 48 trials
-(toe clearance median -61 mm, 5-95 % -218 / +125 mm, minimum -131 / -242 / -231 mm at obstacles of 150-200 /
+the obstacle with them: the trailing toe passes below the obstacle's top while over it in 36 of the 48 trials
+(toe clearance median -65 mm, 5-95 % -196 / +120 mm, minimum -130 / -248 / -224 mm at obstacles of 150-200 /
 200-250 / 250-300 mm; nearest malleolus approach median 124 mm, published 8-11 cm; what was tried against it:
 docs/realism.md). Nothing downstream reads the trailing foot, but the trailing foot is not a physical crossing. The
 lead swing follows the same real curves and its foot reaches the obstacle late (toe over it at 0.5-0.86 of
-the swing, highest at 0.35-0.45): its toe passes below the obstacle's top in 44 of the 48 default trials
-(median -137 / -159 / -90 mm at 150-200 / 200-250 / 250-300 mm), its malleolus (the network's input, the
+the swing, highest at 0.35-0.45): its toe passes below the obstacle's top in 43 of the 48 default trials
+(median -142 / -156 / -90 mm at 150-200 / 200-250 / 250-300 mm), its malleolus (the network's input, the
 IMU on that ankle) enters the obstacle's side-view rectangle in 36 and peaks 255-673 mm above standing
 (docs/realism.md). Its thigh rises 3.7-4.8 x as fast as the real one over the first 10 % of its segment (a
 sharp minimum in the short heel rise). The real swing starts at the hip minimum in pre-swing; the synthetic
