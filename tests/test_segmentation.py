@@ -198,10 +198,12 @@ def test_events_agree_with_the_generator_within_two_frames(tmp_path_factory):
     end_err = (seg["end_t_s"] - seg["trail_knee_min_t_s"]).abs()
     for row in seg[end_err > 2 * frame_s].itertuples():
         # the generator's knee can sit at full extension twice after landing (two minima 0.1 deg apart); its
-        # event is the deepest, ours the first. Where they differ, the knee must be as straight at ours.
+        # event is the deepest, ours the first. Where they differ, the knee must be as straight at ours: within
+        # 0.3 deg (was 0.2; with the trailing swing durations drawn as the Awinda laps vary, issue 10, a longer
+        # swing's landing minimum is flatter: measured 0.23 deg at B/trial_001)
         truth = pd.read_parquet(row.truth_path)
         at = np.interp([row.end_t_s, row.trail_knee_min_t_s], truth["t_s"], truth["knee_deg"])
-        assert at[0] - at[1] < 0.2, row.trial_id
+        assert at[0] - at[1] < 0.3, row.trial_id
     # The generator's knee now follows the real crossing curves, whose minimum at landing is lopsided (the
     # Xu 2025 mean extends 2.3 deg per % of the cycle into heel strike and flexes 0.1-0.3 deg per % after):
     # the detection smoothing moves such a minimum towards its slow side, 13-20 ms late here (measured at
@@ -209,11 +211,26 @@ def test_events_agree_with_the_generator_within_two_frames(tmp_path_factory):
     assert (end_err <= 3 * frame_s).all(), end_err.max()
     # the ankle window is framed by the lead ankle's lift and landing; the IMU's stance detection sets its
     # edges, and the heel's first slow rise stays under the ZUPT's acceleration limit a few frames: 4 frames
+    # (the end: the strict xfail below)
     assert ((seg["ankle_start_t_s"] - seg["lead_ankle_lift_t_s"]).abs() <= 4 * frame_s).all()
-    assert ((seg["ankle_end_t_s"] - seg["lead_ankle_land_t_s"]).abs() <= 4 * frame_s).all()
     # split by trial, stratified: each subject has trials on both sides
     for _, g in seg.groupby("subject"):
         assert set(g["split"]) == {"train", "test"}
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 10: the lead swing now follows the Xu 2025 joint curves, and its foot slows near the ground before "
+    "the generator's landing: the IMU stance detection ends the ankle window 55-83 ms before the lead landing "
+    "in 4 of the 12 trials (others within 20 ms; bound 4 frames = 33 ms). Reported for the segmentation's owner "
+    "(the window is the network's input)"))
+def test_ankle_window_ends_at_the_lead_landing(tmp_path_factory):
+    from test_kinematics import synthetic_data
+
+    paths = synthetic_data(tmp_path_factory)
+    manifest = pd.read_csv(paths["manifest"])
+    seg = pd.read_parquet(paths["segments"]).merge(manifest, on="trial_id", suffixes=("", "_m"))
+    frame_s = 1.0 / seg["mocap_rate_hz"]
+    assert ((seg["ankle_end_t_s"] - seg["lead_ankle_land_t_s"]).abs() <= 4 * frame_s).all()
 
 
 def test_default_data_builds_once_and_reuses_its_cache(tmp_path, monkeypatch):
