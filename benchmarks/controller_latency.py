@@ -13,7 +13,9 @@ crossing (predictor call, estimator build, replay of the samples since the onset
 percentiles and reported on its own, with the predictor call's share (onnxruntime, and torch over the same
 walk when the model.pt is known), and amortised over the steps of a stride.
 
-The last line is exactly ``controller_latency step_p50_us=<a> step_p99_us=<b> estimator_p99_us=<c>
+``--method tracker`` runs the crossing on ``phase.method=tracker`` instead of the paper's estimator.
+
+The last line is exactly ``controller_latency method=<paper|tracker> step_p50_us=<a> step_p99_us=<b> estimator_p99_us=<c>
 overhead_p99_us=<d> crossing_p99_us=<e> entry_p50_us=<f> entry_amortised_us=<g> budget_us=66.7`` (thread CPU
 time). On a shared machine: quote it with the load.
 """
@@ -64,14 +66,14 @@ class _TimedEstimator:
         return getattr(self._inner, name)
 
 
-def _run(ctl_mod, pred, walk, repeats, slot):
+def _run(ctl_mod, pred, walk, repeats, slot, config):
     """Every step's (wall us, CPU us, estimator CPU us, state) and the entry steps' wall us."""
     make = ctl_mod._make_crossing_estimator
     ctl_mod._make_crossing_estimator = lambda *a, **k: _TimedEstimator(make(*a, **k), slot)
     try:
         rows, entry_us = [], []
         for _ in range(repeats):
-            ctl = ctl_mod.CrossingController(pred, ctl_mod.ControllerConfig())
+            ctl = ctl_mod.CrossingController(pred, config)
             ctl._level = _TimedEstimator(ctl._level, slot)
             for t, v, h in zip(walk["t_s"].tolist(), walk["thigh_deg"].tolist(), walk["ankle_height_mm"].tolist(),
                                strict=True):
@@ -97,12 +99,17 @@ def main(argv=None) -> int:
                     "predictor's call inside the controller too (default: the one trained here, if any)")
     ap.add_argument("--trials", type=int, default=12, help="test trials in the walk")
     ap.add_argument("--repeats", type=int, default=3, help="passes over the walk (a fresh controller each)")
+    ap.add_argument("--method", default="paper", choices=("paper", "tracker"),
+                    help="the crossing's progress estimator (phase.method): paper's DTW estimator or the tracker")
     args = ap.parse_args(argv)
     sys.path.insert(0, str(HERE.parent / "tests" / "control"))
     from walks import synthetic_walk
 
     import obstacle_phase.control.controller as ctl_mod
     from obstacle_phase.model.onnx import OnnxPredictor
+    from obstacle_phase.phase.config import PhaseConfig
+
+    config = ctl_mod.ControllerConfig(phase=PhaseConfig(method=args.method))
 
     slot = [0]
     with tempfile.TemporaryDirectory() as tmp:
@@ -119,7 +126,7 @@ def main(argv=None) -> int:
             onnx_path = export_onnx(torch_model, Path(tmp) / "model.onnx")
         pred = _TimedPredictor(OnnxPredictor.load(onnx_path, threads=1))
         walk, truths, _ = synthetic_walk(args.trials)
-        rows, entry_us = _run(ctl_mod, pred, walk, args.repeats, slot)
+        rows, entry_us = _run(ctl_mod, pred, walk, args.repeats, slot, config)
         torch_us = []
         if torch_model:  # the same walk once with the torch predictor: its call as the controller makes it
             import torch
@@ -129,7 +136,7 @@ def main(argv=None) -> int:
             torch.set_num_threads(1)
             torch.set_num_interop_threads(1)
             tp = _TimedPredictor(Predictor.load(torch_model))
-            _run(ctl_mod, tp, walk, 1, slot)
+            _run(ctl_mod, tp, walk, 1, slot, config)
             torch_us = tp.us
     wall = np.array([r[0] for r in rows])
     cpu = np.array([r[1] for r in rows])
@@ -140,7 +147,7 @@ def main(argv=None) -> int:
     amort = float(np.mean(entry_us)) / steps_per_stride if entry_us else float("nan")
     budget = 0.01 * 1e6 / 150.0
     print(f"walk: {len(truths)} trials, {len(walk['t_s'])} steps at 150 Hz, {len(entry_us)} crossings entered over "
-          f"{args.repeats} passes; load average {os.getloadavg()[0]:.1f}")
+          f"{args.repeats} passes; crossing estimator phase.method={args.method}; load average {os.getloadavg()[0]:.1f}")
     print("per step, thread CPU us (wall clock adds preemption): the whole step, the progress estimator's update "
           "inside it (the same steps), and the controller's own share (step - estimator, per step)")
     print(f"{'steps':<13} {'n':>6} | {'step p50':>8} {'p99':>7} | {'estimator p50':>13} {'p99':>7} | "
@@ -162,7 +169,7 @@ def main(argv=None) -> int:
           f"{steps_per_stride:.0f} steps per crossing: {amort:.1f} us")
     print(f"budget: 1 % of the 150 Hz period = {budget:.1f} us")
     cross = states == "crossing"
-    print(f"controller_latency step_p50_us={np.percentile(cpu, 50):.1f} step_p99_us={np.percentile(cpu, 99):.1f} "
+    print(f"controller_latency method={args.method} step_p50_us={np.percentile(cpu, 50):.1f} step_p99_us={np.percentile(cpu, 99):.1f} "
           f"estimator_p99_us={np.percentile(est, 99):.1f} overhead_p99_us={np.percentile(cpu - est, 99):.1f} "
           f"crossing_p99_us={np.percentile(cpu[cross], 99):.1f} entry_p50_us={e50:.0f} "
           f"entry_amortised_us={amort:.1f} budget_us={budget:.1f}")

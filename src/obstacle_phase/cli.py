@@ -221,6 +221,11 @@ def _controller_arguments(p: argparse.ArgumentParser) -> None:
                         "flag), a flag, or both")
     p.add_argument("--trigger-ankle-rise-mm", type=float, default=None,
                    help="sound-ankle rise above ground that triggers a crossing, mm (default 200)")
+    from obstacle_phase.phase.config import EstimatorMethod
+
+    p.add_argument("--phase-method", choices=[m.value for m in EstimatorMethod], default=None,
+                   help="the crossing's progress estimator (phase.method): the tracker (default) or the "
+                        "paper's DTW estimator")
 
 
 def _controller_config(args: argparse.Namespace, leg_length_mm: float):
@@ -229,6 +234,10 @@ def _controller_config(args: argparse.Namespace, leg_length_mm: float):
     kw = {"leg_length_mm": float(args.leg_length_mm or leg_length_mm), "trigger": args.trigger}
     if args.trigger_ankle_rise_mm is not None:
         kw["trigger_ankle_rise_mm"] = float(args.trigger_ankle_rise_mm)
+    if args.phase_method is not None:
+        from obstacle_phase.phase.config import PhaseConfig
+
+        kw["phase"] = PhaseConfig(method=args.phase_method)
     return ControllerConfig(**kw)
 
 

@@ -254,3 +254,21 @@ def test_trigger_combinations_turn_on_their_triggers(trigger, turned_on):
 def test_unknown_trigger_combinations_are_refused(trigger):
     with pytest.raises(ConfigError, match="control.trigger"):
         ControllerConfig(trigger=trigger)
+
+
+def test_the_crossing_runs_the_tracker_by_default_and_the_paper_estimator_when_asked():
+    from obstacle_phase.cli import _controller_config, build_parser
+    from obstacle_phase.phase import PhaseEstimator
+    from obstacle_phase.phase.tracker import ProgressTracker
+
+    assert ControllerConfig().phase.method == "tracker"
+    ref = np.linspace(0.0, 60.0, 100)
+    from obstacle_phase.control.controller import _make_crossing_estimator
+
+    assert isinstance(_make_crossing_estimator(ref, ref, ControllerConfig().phase), ProgressTracker)
+    args = build_parser().parse_args(["replay", "rec.mcap", "--out", "o.mcap", "--phase-method", "paper"])
+    cfg = _controller_config(args, 880.0)
+    assert cfg.phase.method == "paper"
+    assert isinstance(_make_crossing_estimator(ref, ref, cfg.phase), PhaseEstimator)
+    default = _controller_config(build_parser().parse_args(["replay", "rec.mcap", "--out", "o.mcap"]), 880.0)
+    assert default.phase.method == "tracker"

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from obstacle_phase.config_base import check, param, validate
-from obstacle_phase.phase.config import PhaseConfig
+from obstacle_phase.phase.config import EstimatorMethod, PhaseConfig
 
 
 class Trigger(enum.StrEnum):
@@ -149,8 +149,11 @@ class ControllerConfig:
     fault_hold_s: float = param(0.5, doc="a fault is held at least this long before the controller returns to "
                                 "stance, s", ge=0.0, le=3600.0)
 
-    #: the progress estimator's config (both the crossing estimator and the level-walking baseline)
-    phase: PhaseConfig = field(default_factory=PhaseConfig)
+    #: the progress estimator's config (both the crossing estimator and the level-walking baseline). The
+    #: crossing runs ``phase.method=tracker`` by default: the paper's DTW estimator (``method="paper"``) does
+    #: not fit the 150 Hz budget (step p99 95 us against the tracker's 39 us, benchmarks/controller_latency.py)
+    #: and follows the knee less closely on the synthetic walk (docs/control_measurements.md)
+    phase: PhaseConfig = field(default_factory=lambda: PhaseConfig(method=EstimatorMethod.tracker))
 
     def __post_init__(self) -> None:
         s = "control"
