@@ -81,6 +81,19 @@ _MIX_MIN = 0.04
 
 
 @nb.njit(cache=True, nogil=True)
+def _span(lo, hi):
+    """The progress cells any of the rows ``lo[i]..hi[i]`` (1-D, empty: lo > hi) occupies: (first, last),
+    first > last when every row is empty."""
+    c0 = np.iinfo(np.int64).max
+    c1 = -1
+    for i in range(lo.shape[0]):
+        if hi[i] >= lo[i]:
+            c0 = min(c0, lo[i])
+            c1 = max(c1, hi[i])
+    return c0, c1
+
+
+@nb.njit(cache=True, nogil=True)
 def _leak(bel, lo, hi, res, entry, share):
     """Move ``share`` of the reservoir (the swing has not started, mass ``res[0]``) into cell 0 of every row
     with the prior weights ``entry`` (S, R); rows' occupied ranges ``lo``/``hi`` (S, R) now start at 0."""
@@ -153,12 +166,8 @@ def _predict(bel, lo, hi, tmp, nlo, nhi, rates, dt, step, q_p, mix):
         # random walk on log rate: a share mix of each row moves to each neighbour (kept at the ends), over
         # the columns any row of the amplitude occupies; each row's range grows to its neighbours'
         for si in range(n_s):
-            c0 = n_p
-            c1 = -1
+            c0, c1 = _span(lo[si], hi[si])
             for ri in range(n_r):
-                if hi[si, ri] >= lo[si, ri]:
-                    c0 = min(c0, lo[si, ri])
-                    c1 = max(c1, hi[si, ri])
                 b0 = lo[si, ri]
                 b1 = hi[si, ri]
                 if ri > 0:
@@ -202,24 +211,13 @@ def _measure(bel, lo, hi, res, h_rel, var_model, amps, v_rel, var_noise, outlier
     for j in range(n_p):
         marg[j] = 0.0
     # 1 / sd per progress cell (the model error depends on the cell, not on the amplitude)
-    g0 = n_p
-    g1 = -1
-    for si in range(n_s):
-        for ri in range(n_r):
-            if hi[si, ri] >= lo[si, ri]:
-                g0 = min(g0, lo[si, ri])
-                g1 = max(g1, hi[si, ri])
+    g0, g1 = _span(lo.ravel(), hi.ravel())
     for j in range(g0, g1 + 1):
         ivar[j] = 1.0 / (var_noise + model_scale * var_model[j])
         isd[j] = math.sqrt(ivar[j])
     for si in range(n_s):
         s = amps[si]
-        c0 = n_p
-        c1 = -1
-        for ri in range(n_r):
-            if hi[si, ri] >= lo[si, ri]:
-                c0 = min(c0, lo[si, ri])
-                c1 = max(c1, hi[si, ri])
+        c0, c1 = _span(lo[si], hi[si])
         for j in range(c0, c1 + 1):
             d = v_rel - s * h_rel[j]
             z = d * d * ivar[j]
