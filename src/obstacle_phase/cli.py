@@ -221,11 +221,11 @@ def _controller_arguments(p: argparse.ArgumentParser) -> None:
                         "flag), a flag, or both")
     p.add_argument("--trigger-ankle-rise-mm", type=float, default=None,
                    help="sound-ankle rise above ground that triggers a crossing, mm (default 200)")
-    from obstacle_phase.phase.config import EstimatorMethod
-
-    p.add_argument("--phase-method", choices=[m.value for m in EstimatorMethod], default=None,
-                   help="the crossing's progress estimator (phase.method): the tracker (default) or the "
-                        "paper's DTW estimator")
+    # no argparse choices: PhaseConfig checks the value against its EstimatorMethod (one list of the methods,
+    # and building the parser does not import the phase package and numba)
+    p.add_argument("--phase-method", default=None, metavar="METHOD",
+                   help="the crossing's progress estimator (phase.method): tracker (default) or paper (the "
+                        "paper's DTW estimator)")
 
 
 def _controller_config(args: argparse.Namespace, leg_length_mm: float):

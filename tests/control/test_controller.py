@@ -272,3 +272,6 @@ def test_the_crossing_runs_the_tracker_by_default_and_the_paper_estimator_when_a
     assert isinstance(_make_crossing_estimator(ref, ref, cfg.phase), PhaseEstimator)
     default = _controller_config(build_parser().parse_args(["replay", "rec.mcap", "--out", "o.mcap"]), 880.0)
     assert default.phase.method == "tracker"
+    bogus = build_parser().parse_args(["replay", "rec.mcap", "--out", "o.mcap", "--phase-method", "bogus"])
+    with pytest.raises(ConfigError, match=r"phase\.method: expected one of 'paper', 'tracker', got 'bogus'"):
+        _controller_config(bogus, 880.0)
