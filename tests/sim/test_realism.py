@@ -128,3 +128,90 @@ def test_realism_figure_is_written(tmp_path):
     png = tmp_path / "realism.png"
     plot_realism(curves, PlotConfig(), png)
     assert png.stat().st_size > 10_000
+
+
+# ------------------------------------------------------------------------- swing durations (Awinda, Kiel)
+
+def test_awinda_swings_flag_crossings_and_the_other_legs_next_swing():
+    from xu_fixture import walk_angles
+
+    from obstacle_phase.sim.config import RealConfig
+    from obstacle_phase.sim.realism import awinda_durations, awinda_swings
+
+    a = walk_angles([("right", 3), ("right", 8)])
+    sw = awinda_swings(a, RealConfig())
+    cross = sw[sw.crossing]
+    assert list(cross.leg) == ["right", "right"]
+    # the left leg's first swing after each right crossing (half a stride later) is flagged, nothing else
+    after = sw[sw.after_crossing]
+    assert list(after.leg) == ["left", "left"]
+    np.testing.assert_allclose(after.peak_t_s.to_numpy() - cross.peak_t_s.to_numpy(), 0.5, atol=0.03)
+    assert (after.thigh_peak_deg < 45).all()
+    # the crossings' durations are the ones detect_awinda_crossings bounds (the same segment)
+    np.testing.assert_allclose(np.sort(awinda_durations(a, RealConfig())), np.sort(cross.duration_s.to_numpy()))
+
+
+def test_kiel_swings_find_roles_durations_and_the_pelvis_speed(tmp_path):
+    import sys
+    from pathlib import Path
+
+    from scipy.signal import find_peaks
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "fixtures"))
+    from dataset_writers import write_bids_omc
+
+    from obstacle_phase.sim.realism import kiel_swings
+
+    motion, t, _, truth = write_bids_omc(tmp_path)
+    got = kiel_swings(motion)
+    # bids_walk: the right leg crosses half a stride before the left one; the pelvis moves at 1.2 m/s
+    assert got["leading"]["leg"] == "R" and got["trailing"]["leg"] == "L"
+    for role, side in (("leading", "r"), ("trailing", "l")):
+        th, kn = truth[side]["thigh_deg"], truth[side]["knee_deg"]
+        # the same segment on the true angles: thigh minimum before the crossing's thigh peak to the first
+        # knee minimum after its knee peak
+        p = max(find_peaks(th, prominence=10)[0], key=lambda i: kn[max(0, i - 80):i + 40].max())
+        k = max(0, p - 80) + int(np.argmax(kn[max(0, p - 80):p + 40]))
+        on = max(0, p - 160) + int(np.argmin(th[max(0, p - 160):p + 1]))
+        # onset within 3 frames (15 ms): the virtual (functional) knee is not the true knee centre
+        assert got[role]["onset_t_s"] == pytest.approx(t[on], abs=0.016)
+        # the fixture's knee rests on a flat minimum (8 deg) at landing, so the end is checked by value: the
+        # true knee at the found end is within 1 deg of its minimum after the peak, reached after the peak
+        i_end = int(np.searchsorted(t, got[role]["end_t_s"]))
+        assert i_end > k and kn[i_end] <= kn[k:k + 160].min() + 1.0
+        assert got[role]["pelvis_speed_mps"] == pytest.approx(1.2, abs=0.01)
+
+
+def test_kiel_rows_place_one_real_crossing_in_the_synthetic_population():
+    from obstacle_phase.sim.realism import SINGLE_TRIAL_TOL_SD, kiel_rows
+
+    rng = np.random.default_rng(0)
+    timing = pd.DataFrame({"trailing_duration_s": 0.7 + 0.07 * rng.standard_normal(200),
+                           "leading_duration_s": 0.9 + 0.06 * rng.standard_normal(200),
+                           "trailing_pelvis_speed_mps": np.full(200, 0.7) + 0.01 * rng.standard_normal(200),
+                           "leading_pelvis_speed_mps": np.full(200, 0.7) + 0.01 * rng.standard_normal(200)})
+    real = {"trailing": {"duration_s": 0.72, "pelvis_speed_mps": 1.2},
+            "leading": {"duration_s": 1.3, "pelvis_speed_mps": 1.2}}
+    rows = kiel_rows(real, timing, "kiel").set_index(["role", "measure"])
+    assert list(kiel_rows(real, timing, "kiel").columns) == TABLE_COLUMNS
+    assert rows.loc[("trailing", "swing_duration_s"), "holds"]  # 0.3 SD from the synthetic mean
+    assert not rows.loc[("leading", "swing_duration_s"), "holds"]  # ~6.7 SD
+    assert rows.loc[("leading", "swing_duration_s"), "value"] > SINGLE_TRIAL_TOL_SD
+    # the ratios: 0.72 / 1.3 = 0.55 against ~0.78 fails; equal pelvis speeds in both swings hold
+    assert not rows.loc[("trailing", "trail_lead_duration_ratio"), "holds"]
+    assert rows.loc[("trailing", "pelvis_speed_trail_over_lead"), "real"] == pytest.approx(1.0)
+    assert rows.loc[("trailing", "pelvis_speed_trail_over_lead"), "holds"]
+    assert (rows.n_real == 1).all() and (rows.n_synthetic == 200).all()
+
+
+def test_awinda_duration_rows_compare_the_leading_swing():
+    from obstacle_phase.sim.realism import duration_rows
+
+    rng = np.random.default_rng(1)
+    real = 0.88 + 0.11 * rng.standard_normal(11)
+    rows = duration_rows(real, {"leading": real.copy(), "trailing": real * 0.5}, "awinda").set_index("measure")
+    assert set(rows.role) == {"leading"}
+    assert rows.loc["swing_duration_mean_s", "value"] == pytest.approx(0.0)
+    assert rows.loc["swing_duration_cv", "value"] == pytest.approx(1.0) and rows.holds.all()
+    short = duration_rows(real, {"leading": 0.6 + 0.0 * real}, "awinda").set_index("measure")
+    assert not short.loc["swing_duration_mean_s", "holds"]

@@ -12,6 +12,8 @@ if XU_WORKBOOKS:
             workbooks=XU_WORKBOOKS,
             # the Awinda laps, when present: swing durations (none on a machine without them)
             awinda=P.awinda_files(),
+            # the Kiel recording's three OMC files, when present: its crossing's swing durations
+            kiel=P.external_files(P.KIEL_ROOT, P.KIEL_OMC_GLOB),
         output:
             table=report(
                 P.REALISM_CSV, caption="../report/realism_table.rst", category="Tables"

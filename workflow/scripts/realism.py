@@ -12,11 +12,14 @@ def main(run):
     from obstacle_phase.datasets.xu import load_xu_swings
     from obstacle_phase.figures.realism import plot_realism
     from obstacle_phase.sim.realism import (
+        ROLES,
         SYNTH_TRIALS_PER_SUBJECT,
         awinda_durations,
         duration_rows,
+        kiel_rows,
+        kiel_swings,
         realism_table,
-        synthetic_durations,
+        synthetic_timing,
     )
     from obstacle_phase.synth.config import SynthConfig
 
@@ -25,7 +28,10 @@ def main(run):
     table, curves = realism_table(xu, run.cfg("synth", SynthConfig), run.cfg("data", DataConfig).subjects,
                                   seed=run.seed, progress=lambda h: bar.update(1))
     bar.close()
-    awinda = [str(f) for f in run.input.awinda]
+    synth_cfg, subjects = run.cfg("synth", SynthConfig), run.cfg("data", DataConfig).subjects
+    awinda, kiel = [str(f) for f in run.input.awinda], [str(f) for f in run.input.kiel]
+    timing = (synthetic_timing(synth_cfg, subjects, SYNTH_TRIALS_PER_SUBJECT, seed=run.seed)
+              if awinda or kiel else None)
     if awinda:  # swing durations against the Awinda laps' (issue 10, section 3), when that dataset is present
         from obstacle_phase.io.awinda import load_awinda_session, sagittal_angles
         from obstacle_phase.sim.config import RealConfig
@@ -33,10 +39,11 @@ def main(run):
         mapping = next(f for f in awinda if f.endswith(".xml"))
         session = Path(next(f for f in awinda if f.endswith(".txt"))).parent
         real = awinda_durations(sagittal_angles(load_awinda_session(session, mapping)), run.cfg("real", RealConfig))
-        synth_cfg = run.cfg("synth", SynthConfig)
-        synth = synthetic_durations(synth_cfg, run.cfg("data", DataConfig).subjects, SYNTH_TRIALS_PER_SUBJECT,
-                                    seed=run.seed)
+        synth = {role: timing[f"{role}_duration_s"].to_numpy(float) for role in ROLES}
         table = pd.concat([table, duration_rows(real, synth, f"awinda {session.name}")], ignore_index=True)
+    if kiel:  # the one Kiel crossing's swing durations and pelvis speeds, when that dataset is present
+        motion = next(f for f in kiel if f.endswith("_motion.tsv"))
+        table = pd.concat([table, kiel_rows(kiel_swings(motion), timing, "kiel sub-pp003")], ignore_index=True)
     table.to_csv(run.output.table, index=False)
     plot_realism(curves, run.cfg("plot", PlotConfig), Path(run.output.png))
 

@@ -200,71 +200,218 @@ def realism_table(xu: pd.DataFrame, cfg: SynthConfig, subjects: Sequence, seed: 
     return pd.DataFrame(rows, columns=TABLE_COLUMNS), curves
 
 
-# --------------------------------------------------------------------------- swing durations (Awinda laps)
+# --------------------------------------------------------------------------- swing durations (Awinda, Kiel)
 
 #: the duration rows pool every obstacle height (``height_mm`` 0): the Awinda laps' heights (H1-H3) are not
-#: aligned to the crossings, the synthetic ones are drawn as configured
+#: aligned to the crossings, Kiel has one obstacle, the synthetic heights are drawn as configured
 DURATION_HEIGHT_MM = 0
 #: the CV ratio's target, as the SD envelope ratio's
 DURATION_CV_RATIO_RANGE = SD_RATIO_RANGE
 #: the mean's tolerance, in standard errors of the real mean
 DURATION_MEAN_TOL_SE = 2.0
+#: a single real swing (Kiel) holds when it is within this many synthetic between-trial SDs of the synthetic
+#: mean (a plausible draw of the synthetic population: about its central 95 %)
+SINGLE_TRIAL_TOL_SD = 2.0
 DURATION_POPULATION = ("Awinda laps (awinda-obstacle-laps, Data/Awinda IMUs/Test 4: one subject, 40 Hz, heights "
-                       "H1-H3 pooled), crossing swings found by obstacle_phase.sim.real.detect_awinda_crossings "
-                       "(thigh minimum to knee minimum, as the Xu segment), roles from the leg order of each "
-                       "pass; nothing held out (11 crossings)")
+                       "H1-H3 pooled): every high crossing swing found by "
+                       "obstacle_phase.sim.real.detect_awinda_crossings (thigh minimum to knee minimum, as the Xu "
+                       "segment), both legs pooled, against the synthetic LEADING swing only: in these laps one "
+                       "leg steps high per obstacle and the other leg's next swing is a level-walking one "
+                       "(awinda_swings: thigh peak 34 deg, knee 63 deg, 0.61 s, as the level swings), so the laps "
+                       "hold no trailing crossing swing; nothing held out (11 crossings)")
+KIEL_POPULATION = ("Kiel recording (kiel2021-obstacle-bids, sub-pp003 obstacleHigh, Qualisys 200 Hz, one "
+                   "crossing of a 205 mm obstacle, right leg leading): each leg's crossing swing (thigh minimum "
+                   "to knee minimum, marker angles crest-knee-malleolus) and the pelvis (iliac markers) forward "
+                   "speed during it; one trial: the target is the synthetic population's mean +- "
+                   f"{SINGLE_TRIAL_TOL_SD:g} SD")
 
 
-def synthetic_durations(cfg: SynthConfig, subjects: Sequence, n_per_subject: int, seed: int) -> dict:
-    """Synthetic swing durations (target segment: thigh minimum to knee minimum, s) per role, obstacle heights
-    drawn as configured. Trial ``i`` of subject ``s`` draws from ``stage_rng(seed, "realism", "duration", s.id,
-    i)``."""
+def synthetic_timing(cfg: SynthConfig, subjects: Sequence, n_per_subject: int, seed: int) -> pd.DataFrame:
+    """Synthetic swing timing, one row per trial: ``{trailing,leading}_duration_s`` (target segment: thigh
+    minimum to knee minimum, s) and ``{trailing,leading}_pelvis_speed_mps`` (mean forward pelvis speed over
+    that segment), obstacle heights drawn as configured. Trial ``i`` of subject ``s`` draws from
+    ``stage_rng(seed, "realism", "duration", s.id, i)``."""
     from obstacle_phase.synth.generator import simulate
 
-    out = {role: [] for role in ROLES}
+    rows = []
     for subject in subjects:
         for i in range(n_per_subject):
             sim = simulate(subject, cfg, stage_rng(seed, "realism", "duration", subject.id, i))
             t = sim["t_s"]
+            px_mps = np.gradient(sim["pelvis_xz"][:, 0], t) / 1000.0
             swings = {s.kind: s for s in sim["plan"]["swings"]}
+            row = {"subject": str(subject.id), "trial": i}
             for role, leg, kind, t_from in (("trailing", "L", "trail", swings["lead"].t_land_s),
                                             ("leading", "R", "lead", swings["approach"].t_land_s)):
                 summ = sim["summary"][kind]
                 t0, t1 = _segment(t, np.rad2deg(sim["legs"][leg]["theta"]), np.rad2deg(sim["legs"][leg]["kappa"]),
                                   t_from, summ["t_thigh_peak_s"], summ["t_knee_peak_s"])
-                out[role].append(t1 - t0)
-    return {role: np.array(v) for role, v in out.items()}
+                on = (t >= t0) & (t <= t1)
+                row[f"{role}_duration_s"] = t1 - t0
+                row[f"{role}_pelvis_speed_mps"] = float(px_mps[on].mean())
+            rows.append(row)
+    return pd.DataFrame(rows)
 
 
-def awinda_durations(angles: pd.DataFrame, real_cfg) -> dict:
-    """Real swing durations (s) per role of the Awinda crossings in ``angles``
-    (:func:`obstacle_phase.io.awinda.sagittal_angles`), found as the real-crossing experiment finds them."""
+def awinda_swings(angles: pd.DataFrame, real_cfg) -> pd.DataFrame:
+    """Every swing of both legs in the Awinda ``angles`` (:func:`obstacle_phase.io.awinda.sagittal_angles`),
+    bounded as :func:`obstacle_phase.sim.real.detect_awinda_crossings` bounds crossings (thigh peaks of
+    prominence 10 deg; onset = thigh minimum in the ``awinda_window_s`` before, end = first knee minimum after
+    the knee peak): columns ``leg``, ``onset_t_s``, ``end_t_s``, ``duration_s``, ``thigh_peak_deg``,
+    ``knee_peak_deg``, ``crossing`` (thigh and knee peaks in the crossing bands of ``real_cfg``) and
+    ``after_crossing`` (the first swing of the other leg after a crossing swing: where a two-limb crossing's
+    trailing swing would be)."""
+    from obstacle_phase.sim.real import _first_minimum, _peaks
+
+    t = angles["t_s"].to_numpy(float)
+    rate = round(1.0 / float(np.median(np.diff(t))), 6)
+    w = round(real_cfg.awinda_window_s * rate)
+    rows = []
+    for leg in ("left", "right"):
+        th = angles[f"{leg}_thigh_deg"].to_numpy(float)
+        kn = angles[f"{leg}_knee_deg"].to_numpy(float)
+        for p in _peaks(th, rate, 10.0):
+            lo = max(0, p - w)
+            k_lo, k_hi = max(0, p - w // 2), min(len(t) - 1, p + w // 4)
+            k_peak = k_lo + int(np.argmax(kn[k_lo:k_hi + 1]))
+            end = _first_minimum(kn, k_peak, min(len(t) - 1, k_peak + w))
+            onset = lo + int(np.argmin(th[lo:p + 1]))
+            rows.append({"leg": leg, "onset_t_s": float(t[onset]), "peak_t_s": float(t[p]),
+                         "end_t_s": float(t[end]), "duration_s": float(t[end] - t[onset]),
+                         "thigh_peak_deg": float(th[p]), "knee_peak_deg": float(kn[k_peak]),
+                         "crossing": bool(real_cfg.awinda_thigh_peak_min_deg <= th[p]
+                                          <= real_cfg.awinda_thigh_peak_max_deg
+                                          and kn[k_peak] >= real_cfg.awinda_knee_peak_min_deg)})
+    df = pd.DataFrame(rows).sort_values("peak_t_s").reset_index(drop=True)
+    after = np.zeros(len(df), bool)
+    for i in np.flatnonzero(df["crossing"].to_numpy()):
+        later = np.flatnonzero((df.index > i) & (df["leg"] != df.at[i, "leg"]))
+        if later.size:
+            after[later[0]] = True
+    df["after_crossing"] = after
+    return df
+
+
+def awinda_durations(angles: pd.DataFrame, real_cfg) -> np.ndarray:
+    """Durations (s) of the Awinda crossing swings in ``angles``, found as the real-crossing experiment finds
+    them (:func:`obstacle_phase.sim.real.detect_awinda_crossings`), both legs pooled (see
+    :data:`DURATION_POPULATION` for why they stand for the leading swing only)."""
     from obstacle_phase.sim.real import detect_awinda_crossings
 
-    crossings = detect_awinda_crossings(angles, real_cfg)
-    return {role: np.array([c.end_t_s - c.onset_t_s for c in crossings if c.role == role]) for role in ROLES}
+    return np.array([c.end_t_s - c.onset_t_s for c in detect_awinda_crossings(angles, real_cfg)])
 
 
-def duration_rows(real: dict, synth: dict, subjects: str) -> pd.DataFrame:
-    """Rows (:data:`TABLE_COLUMNS`) comparing swing durations per role: ``swing_duration_mean_s`` (target:
-    within :data:`DURATION_MEAN_TOL_SE` standard errors of the real mean) and ``swing_duration_cv`` (synthetic
-    / real coefficient of variation between trials, target :data:`DURATION_CV_RATIO_RANGE`)."""
+def kiel_swings(motion_tsv, window_s: float = 0.8, smoothing_s: float = 0.05) -> dict:
+    """Each leg's crossing swing in the Kiel OMC recording ``motion_tsv``
+    (:func:`obstacle_phase.datasets.kiel.omc_files`'s ``motion``): ``{role: {"leg", "onset_t_s", "end_t_s",
+    "duration_s", "pelvis_speed_mps", "knee_peak_deg"}}``, roles ``trailing`` / ``leading``.
+
+    Angles: METHOD section 2's marker angles of the canonical markers (:func:`obstacle_phase.io.bids.
+    read_bids_mocap`: iliac crest, virtual knee, malleolus; occluded virtual-knee frames interpolated
+    linearly), smoothed for detection over ``smoothing_s``. A leg's crossing swing is its thigh peak
+    (prominence 10 deg) with the highest knee flexion within half ``window_s`` before to a quarter after it;
+    onset = the thigh minimum in the ``window_s`` before the peak, end = the first knee minimum (prominence 3
+    deg) after the knee peak (the Xu / Awinda segment). The leg whose crossing swing comes first leads.
+    Pelvis speed: the mean iliac markers' forward velocity, averaged over the swing.
+    """
+    import warnings
+
+    from obstacle_phase.errors import DataError
+    from obstacle_phase.io.bids import BidsUnitWarning, read_bids_mocap
+    from obstacle_phase.kinematics import leg_angles_deg, parse_vertical_axis, sagittal_frame
+    from obstacle_phase.segmentation import smooth_for_detection
+    from obstacle_phase.sim.real import _first_minimum, _peaks
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", BidsUnitWarning)  # the m-that-is-mm correction, reported by import
+        bm = read_bids_mocap(motion_tsv)
+    mk, rate = bm.mocap.markers, float(bm.mocap.rate_hz)
+    t = np.asarray(mk.t_s, float)
+
+    def filled(name: str) -> np.ndarray:
+        xyz = np.array(mk.marker(name), float)
+        ok = np.isfinite(xyz).all(axis=1)
+        if ok.sum() < 2:
+            raise DataError(f"{motion_tsv}: marker {name}: expected it visible in the recording")
+        for c in range(3):
+            xyz[~ok, c] = np.interp(t[~ok], t[ok], xyz[ok, c])
+        return xyz
+
+    pelvis = 0.5 * (filled("L_ILIAC") + filled("R_ILIAC"))
+    fwd, up = sagittal_frame(pelvis, filled("R_MALLEOLUS"), parse_vertical_axis(bm.mocap.vertical_axis), 200.0,
+                             trial_id=str(motion_tsv))
+    speed = np.gradient(smooth_for_detection(pelvis @ fwd, rate, smoothing_s), t) / 1000.0
+    w = round(window_s * rate)
+    found = {}
+    for s in ("L", "R"):
+        thigh, knee = leg_angles_deg(filled(f"{s}_ILIAC"), filled(f"{s}_EPICONDYLE"), filled(f"{s}_MALLEOLUS"),
+                                     fwd, up)
+        th, kn = smooth_for_detection(thigh, rate, smoothing_s), smooth_for_detection(knee, rate, smoothing_s)
+        best = None
+        for p in _peaks(th, rate, 10.0):
+            k_lo, k_hi = max(0, p - w // 2), min(len(t) - 1, p + w // 4)
+            k_peak = k_lo + int(np.argmax(kn[k_lo:k_hi + 1]))
+            if best is None or kn[k_peak] > kn[best[1]]:
+                best = (p, k_peak)
+        if best is None:
+            raise DataError(f"{motion_tsv}: marker angles of leg {s}: expected a swing (thigh peak)")
+        p, k_peak = best
+        lo = max(0, p - w)
+        onset = lo + int(np.argmin(th[lo:p + 1]))
+        end = _first_minimum(kn, k_peak, min(len(t) - 1, k_peak + w))
+        found[s] = {"leg": s, "onset_t_s": float(t[onset]), "end_t_s": float(t[end]),
+                    "duration_s": float(t[end] - t[onset]),
+                    "pelvis_speed_mps": float(speed[onset:end + 1].mean()), "knee_peak_deg": float(kn[k_peak])}
+    lead = min(found, key=lambda s: found[s]["onset_t_s"])
+    return {"leading": found[lead], "trailing": found["R" if lead == "L" else "L"]}
+
+
+def duration_rows(real: np.ndarray, synth: dict, subjects: str) -> pd.DataFrame:
+    """Rows (:data:`TABLE_COLUMNS`) comparing the Awinda crossing swings' durations (``real``, s) with the
+    synthetic LEADING swing's (``synth[role]``, s; see :data:`DURATION_POPULATION`): ``swing_duration_mean_s``
+    (target: within :data:`DURATION_MEAN_TOL_SE` standard errors of the real mean) and ``swing_duration_cv``
+    (synthetic / real coefficient of variation between trials, target :data:`DURATION_CV_RATIO_RANGE`)."""
     rows = []
-    for role in ROLES:
-        r, s = np.asarray(real[role], float), np.asarray(synth[role], float)
-        if len(r) < 2 or len(s) < 2:
-            continue
-        tol = DURATION_MEAN_TOL_SE * r.std(ddof=1) / np.sqrt(len(r))
-        base = {"height_mm": DURATION_HEIGHT_MM, "role": role, "subjects": subjects, "joint": "swing",
-                "n_real": len(r), "n_synthetic": len(s), "real_population": DURATION_POPULATION}
-        diff = float(s.mean() - r.mean())
-        rows.append(base | {"measure": "swing_duration_mean_s", "real": float(r.mean()),
-                            "synthetic": float(s.mean()), "value": diff,
-                            "target": f"|synthetic - real| <= {tol:.3f} ({DURATION_MEAN_TOL_SE:g} SE)",
-                            "holds": abs(diff) <= tol})
-        rcv, scv = r.std(ddof=1) / r.mean(), s.std(ddof=1) / s.mean()
-        lo, hi = DURATION_CV_RATIO_RANGE
-        rows.append(base | {"measure": "swing_duration_cv", "real": float(rcv), "synthetic": float(scv),
-                            "value": float(scv / rcv), "target": f"{lo:g}-{hi:g} x real",
-                            "holds": lo <= scv / rcv <= hi})
+    r, s = np.asarray(real, float), np.asarray(synth["leading"], float)
+    if len(r) < 2 or len(s) < 2:
+        return pd.DataFrame(rows, columns=TABLE_COLUMNS)
+    tol = DURATION_MEAN_TOL_SE * r.std(ddof=1) / np.sqrt(len(r))
+    base = {"height_mm": DURATION_HEIGHT_MM, "role": "leading", "subjects": subjects, "joint": "swing",
+            "n_real": len(r), "n_synthetic": len(s), "real_population": DURATION_POPULATION}
+    diff = float(s.mean() - r.mean())
+    rows.append(base | {"measure": "swing_duration_mean_s", "real": float(r.mean()), "synthetic": float(s.mean()),
+                        "value": diff, "target": f"|synthetic - real| <= {tol:.3f} ({DURATION_MEAN_TOL_SE:g} SE)",
+                        "holds": abs(diff) <= tol})
+    rcv, scv = r.std(ddof=1) / r.mean(), s.std(ddof=1) / s.mean()
+    lo, hi = DURATION_CV_RATIO_RANGE
+    rows.append(base | {"measure": "swing_duration_cv", "real": float(rcv), "synthetic": float(scv),
+                        "value": float(scv / rcv), "target": f"{lo:g}-{hi:g} x real",
+                        "holds": lo <= scv / rcv <= hi})
+    return pd.DataFrame(rows, columns=TABLE_COLUMNS)
+
+
+def kiel_rows(real: dict, timing: pd.DataFrame, subjects: str) -> pd.DataFrame:
+    """Rows (:data:`TABLE_COLUMNS`) placing the one Kiel crossing (:func:`kiel_swings`) in the synthetic
+    population (:func:`synthetic_timing`): per role ``swing_duration_s``, and (role ``trailing``)
+    ``trail_lead_duration_ratio`` and ``pelvis_speed_trail_over_lead`` (the pelvis' mean forward speed during
+    the trailing swing over that during the lead swing); each holds when the real value is within
+    :data:`SINGLE_TRIAL_TOL_SD` synthetic SDs of the synthetic mean (``value``: that distance in SDs)."""
+    pairs = [(role, "swing_duration_s", real[role]["duration_s"], timing[f"{role}_duration_s"]) for role in ROLES]
+    pairs.append(("trailing", "trail_lead_duration_ratio",
+                  real["trailing"]["duration_s"] / real["leading"]["duration_s"],
+                  timing["trailing_duration_s"] / timing["leading_duration_s"]))
+    # does the pelvis slow while the trailing leg crosses? (relative: the absolute speeds are the published
+    # crossing speeds' for the synthetic subjects, the Kiel subject's own for Kiel)
+    pairs.append(("trailing", "pelvis_speed_trail_over_lead",
+                  real["trailing"]["pelvis_speed_mps"] / real["leading"]["pelvis_speed_mps"],
+                  timing["trailing_pelvis_speed_mps"] / timing["leading_pelvis_speed_mps"]))
+    rows = []
+    for role, measure, r, s in pairs:
+        s = np.asarray(s, float)
+        z = float((r - s.mean()) / s.std(ddof=1))
+        rows.append({"height_mm": DURATION_HEIGHT_MM, "role": role, "subjects": subjects, "joint": "swing",
+                     "measure": measure, "real": float(r), "synthetic": float(s.mean()), "value": z,
+                     "target": f"|real - synthetic mean| <= {SINGLE_TRIAL_TOL_SD:g} synthetic SD",
+                     "holds": abs(z) <= SINGLE_TRIAL_TOL_SD, "n_real": 1, "n_synthetic": len(s),
+                     "real_population": KIEL_POPULATION})
     return pd.DataFrame(rows, columns=TABLE_COLUMNS)
