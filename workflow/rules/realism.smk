@@ -12,7 +12,8 @@ if XU_WORKBOOKS:
             workbooks=XU_WORKBOOKS,
             # the Awinda laps, when present: swing durations (none on a machine without them)
             awinda=P.awinda_files(),
-            # the Kiel recording's three OMC files, when present: its crossing's swing durations
+            # the Kiel recording's three OMC files, when present: its crossing's swing durations, feet and
+            # pelvis over the obstacle
             kiel=P.external_files(P.KIEL_ROOT, P.KIEL_OMC_GLOB),
         output:
             table=report(

@@ -44,6 +44,12 @@ def main(run):
     if kiel:  # the one Kiel crossing's swing durations and pelvis speeds, when that dataset is present
         motion = next(f for f in kiel if f.endswith("_motion.tsv"))
         table = pd.concat([table, kiel_rows(kiel_swings(motion), timing, "kiel sub-pp003")], ignore_index=True)
+        # feet and pelvis over the obstacle against the Kiel crossing
+        from obstacle_phase.sim.realism import foot_rows, kiel_measures, synthetic_crossing_measures
+
+        synth = synthetic_crossing_measures(synth_cfg, subjects, seed=run.seed)
+        table = pd.concat([table, foot_rows(kiel_measures(motion), synth, synth_cfg.young_adult_clearance_share)],
+                          ignore_index=True)
     table.to_csv(run.output.table, index=False)
     plot_realism(curves, run.cfg("plot", PlotConfig), Path(run.output.png))
 

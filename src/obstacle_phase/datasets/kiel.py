@@ -180,3 +180,106 @@ def segment_kiel(angles_path: str | os.PathLike, trials_path: str | os.PathLike,
         log.info("kiel segment %s: onset %.3f s, end %.3f s (swing %.3f s), pre-angle from %.3f s", r.trial_id,
                  r.onset_t_s, r.end_t_s, r.swing_duration_s, r.pre_start_t_s)
     return seg
+
+
+# ------------------------------------------------------------------ feet and pelvis over the obstacle (issue 10)
+#: a foot is flat on the floor where its heel and toe markers both move slower than this, mm/s
+FLAT_FOOT_SPEED_MM_S = 50.0
+
+
+def floor_slope(feet: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]], rate_hz: float,
+                where: str) -> float:
+    """The floor's height change per mm along the walk: a straight line fitted to the heel heights where a foot
+    is flat (heel and toe both slower than :data:`FLAT_FOOT_SPEED_MM_S`). ``feet``: per foot (forward position
+    of the heel (N,), heel height (N,), heel (N, 3), toe (N, 3)), mm. ``where`` names the markers in the error
+    raised when the flat frames span less than 500 mm of the walk."""
+    s_all, z_all = [], []
+    for s, z, heel, toe in feet:
+        v = np.maximum(*(np.linalg.norm(np.gradient(p, axis=0), axis=1) * rate_hz for p in (heel, toe)))
+        flat = np.isfinite(v) & np.isfinite(z) & (v < FLAT_FOOT_SPEED_MM_S)
+        s_all.append(s[flat])
+        z_all.append(z[flat])
+    s_all, z_all = np.concatenate(s_all), np.concatenate(z_all)
+    span = float(np.ptp(s_all)) if len(s_all) else 0.0
+    if len(s_all) < 20 or span < 500.0:
+        raise DataError(f"{where}: flat-foot frames (heel and toe slower than {FLAT_FOOT_SPEED_MM_S:g} mm/s) span "
+                        f"{span:.0f} mm of the walk; expected >= 500 mm to fit the floor's slope")
+    return float(np.polyfit(s_all, z_all, 1)[0])
+
+
+def crossing_kinematics(motion_tsv: str | os.PathLike, config=None,
+                        floor_slope_mm_per_mm: float | None = None) -> dict:
+    """The Kiel crossing in the obstacle's sagittal frame, for the foot-clearance and pelvis measures of
+    :mod:`obstacle_phase.sim.realism`.
+
+    Forward axis ``x`` = the horizontal normal of the line through the two obstacle markers (pointing the
+    way the pelvis travels), origin on that line, so the obstacle's near edge is ``x = 0``; ``z`` = the lab's
+    vertical with the floor's slope along ``x`` removed (the lab floor falls ~7 mm per m along the walk: a
+    straight line fitted to the heel markers' heights where a foot is flat, :data:`FLAT_FOOT_SPEED_MM_S`;
+    only its slope is removed, so heights stay in the lab's zero; ``floor_slope_mm_per_mm`` given: that slope
+    instead, for a recording without flat-foot frames). Returns ``t_s``; per side ``"R"``/``"L"``:
+    ``thigh_deg``, ``knee_deg`` (METHOD section 2, from the canonical markers of
+    :func:`obstacle_phase.io.bids.read_bids_mocap`: ASIS, virtual knee, malleolus), ``toe_xz``, ``ankle_xz``,
+    ``heel_xz`` (N, 2); ``pelvis_xz`` (the mean of the four ASIS/PSIS markers), ``pelvic_tilt_deg`` (the
+    ASIS-PSIS midpoints' line above the horizontal, anterior tilt positive: ASIS below PSIS), the obstacle's
+    ``top_mm`` (mean obstacle-marker height) and ``length_mm`` (assumed, :data:`ASSUMED_OBSTACLE_LENGTH_MM`).
+    Marker gaps stay NaN. Heights are those of the markers (the toe marker sits on the shoe, not at its sole).
+    """
+    import warnings
+
+    from obstacle_phase.io.bids import BidsUnitWarning, position_factor_mm, read_bids_mocap, read_bids_motion
+    from obstacle_phase.kinematics import leg_angles_deg
+
+    path = Path(motion_tsv)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", BidsUnitWarning)
+        motion = read_bids_motion(path)
+        factor = position_factor_mm(motion)
+        bm = read_bids_mocap(path, config)
+    if bm.mocap.vertical_axis != "z":
+        raise DataError(f"{path}: vertical axis: expected z up (the Kiel lab), detected {bm.mocap.vertical_axis}")
+    need = ("lToe", "rToe", "lHeel", "rHeel", "lAsis", "rAsis", "lPsis", "rPsis", "obst1", "obst2")
+    have = motion.tracked_points("POS")
+    for p in need:
+        if p not in have:
+            raise DataError(f"{path}: tracked point {p}: missing (expected it to measure the crossing)")
+    pts = {p: motion.xyz(p, "POS") * factor for p in need}
+    o1, o2 = (np.nanmedian(pts[p], axis=0) for p in ("obst1", "obst2"))
+    line = np.array([o2[0] - o1[0], o2[1] - o1[1]])
+    line /= np.linalg.norm(line)
+    normal = np.array([line[1], -line[0]])
+    pelvis = np.mean([pts[p] for p in ("lAsis", "rAsis", "lPsis", "rPsis")], axis=0)
+    ok = np.isfinite(pelvis[:, :2]).all(axis=1)
+    travel = pelvis[ok][-1, :2] - pelvis[ok][0, :2]
+    if travel @ normal < 0:
+        normal = -normal
+
+    def fwd(xyz: np.ndarray) -> np.ndarray:
+        return (xyz[:, :2] - o1[:2]) @ normal
+
+    if floor_slope_mm_per_mm is None:
+        slope = floor_slope(
+            [(fwd(pts[f"{s}Heel"]), pts[f"{s}Heel"][:, 2], pts[f"{s}Heel"], pts[f"{s}Toe"]) for s in "lr"],
+            motion.rate_hz, f"{path}: tracked points lHeel/rHeel")
+    else:
+        slope = float(floor_slope_mm_per_mm)
+
+    def xz(xyz: np.ndarray) -> np.ndarray:
+        s = fwd(xyz)
+        return np.stack([s, xyz[:, 2] - slope * s], axis=1)
+
+    mk = bm.mocap.markers
+    out = {"t_s": motion.t_s, "top_mm": float(0.5 * (o1[2] + o2[2])), "length_mm": ASSUMED_OBSTACLE_LENGTH_MM,
+           "floor_slope_mm_per_mm": slope, "rate_hz": float(motion.rate_hz), "pelvis_xz": xz(pelvis)}
+    fwd3 = np.array([normal[0], normal[1], 0.0])
+    up = np.array([0.0, 0.0, 1.0])
+    for side, s in (("R", "r"), ("L", "l")):
+        thigh, knee = leg_angles_deg(mk.marker(f"{side}_ILIAC"), mk.marker(f"{side}_EPICONDYLE"),
+                                     mk.marker(f"{side}_MALLEOLUS"), fwd3, up)
+        out[side] = {"thigh_deg": thigh, "knee_deg": knee, "toe_xz": xz(pts[f"{s}Toe"]),
+                     "heel_xz": xz(pts[f"{s}Heel"]), "ankle_xz": xz(mk.marker(f"{side}_MALLEOLUS"))}
+    asis = 0.5 * (pts["lAsis"] + pts["rAsis"])
+    psis = 0.5 * (pts["lPsis"] + pts["rPsis"])
+    d = asis - psis
+    out["pelvic_tilt_deg"] = np.degrees(np.arctan2(-d[:, 2], d[:, :2] @ normal))
+    return out

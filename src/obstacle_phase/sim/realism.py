@@ -415,3 +415,265 @@ def kiel_rows(real: dict, timing: pd.DataFrame, subjects: str) -> pd.DataFrame:
                      "holds": abs(z) <= SINGLE_TRIAL_TOL_SD, "n_real": 1, "n_synthetic": len(s),
                      "real_population": KIEL_POPULATION})
     return pd.DataFrame(rows, columns=TABLE_COLUMNS)
+
+
+# ------------------------------------------------------------- feet and pelvis over the obstacle (Kiel recording)
+
+#: the segment's thigh and knee peaks are searched this far (s) either side of the toe passing the near edge
+CROSSING_PEAK_WINDOW_S = 0.6
+#: the joint angles are smoothed by a Gaussian of this SD (s) to find the segment's ends (a marker-noise blip
+#: must not end the walk from a peak to its minimum early); the measures use the unsmoothed curves
+SEGMENT_SMOOTHING_S = 0.01
+FOOT_ROLES = ("leading", "trailing")
+#: the standing pelvis height is its median over the recording's first seconds (both the Kiel subject and
+#: the synthetic trials stand at least 1 s before walking)
+STANDING_S = 0.5
+#: published bands (generator docstring): toe clearance, Sci Rep 2022 (older adults: lead 148/169/184, trailing
+#: 129/134/149 mm at obstacles of 10/20/30 % of leg length); minimum malleolus-obstacle distance, J Sports Sci
+#: Med 2014;13:724 (lead 16-17 cm, trailing 8-11 cm)
+PUBLISHED_TOE_CLEARANCE_MM = {"leading": (148.0, 184.0), "trailing": (129.0, 149.0)}
+PUBLISHED_MALLEOLUS_MM = {"leading": (160.0, 170.0), "trailing": (80.0, 110.0)}
+#: timing shares: one real crossing has no between-trial SD; 0.10 of the swing is ~3 x the Xu knee-peak timing
+#: SD (0.023-0.034)
+FOOT_SHARE_TOL = 0.10
+#: pelvis-to-obstacle distance at the toe-over times: the model draws the approach distance uniformly over 200
+#: mm (100-300 mm, METHOD section 1): a synthetic median within half of that of the one real crossing
+PELVIS_DISTANCE_TOL_MM = 100.0
+KIEL_FOOT_POPULATION = ("Kiel 2021 validation recording (kiel2021-obstacle-bids, sub-pp003 obstacleHigh): one subject, "
+                   "one crossing, right leg leading; marker heights (toe marker on the shoe); obstacle a bar "
+                   "between two markers, length assumed; synthetic: the default trials (every subject, heights "
+                   "150-300 mm drawn)")
+
+
+def _first_crossing_s(t: np.ndarray, x: np.ndarray, x_edge: float) -> float:
+    """First time (interpolated) at which ``x`` passes ``x_edge`` going forward (NaN if never)."""
+    ok = np.isfinite(x)
+    k = np.flatnonzero(ok[:-1] & ok[1:] & (x[:-1] < x_edge) & (x[1:] >= x_edge))
+    if not k.size:
+        return float("nan")
+    i = int(k[0])
+    return float(t[i] + (x_edge - x[i]) / (x[i + 1] - x[i]) * (t[i + 1] - t[i]))
+
+
+def _walk_to_minimum(y: np.ndarray, i: int, step: int) -> int:
+    """From index ``i``, step (-1 back / +1 on) while ``y`` keeps falling; the local minimum's index."""
+    while 0 <= i + step < len(y) and np.isfinite(y[i + step]) and y[i + step] < y[i]:
+        i += step
+    return i
+
+
+def crossing_segment(t: np.ndarray, thigh_deg: np.ndarray, knee_deg: np.ndarray, t_over_s: float,
+                     airborne: tuple[float, float] | None = None) -> tuple[float, float]:
+    """(thigh-minimum, knee-minimum) times of the swing whose toe passes the obstacle at ``t_over_s``: METHOD
+    section 3's segment (the thigh minimum before its flexion peak, the knee minimum after its peak), the peaks
+    within :data:`CROSSING_PEAK_WINDOW_S` of ``t_over_s`` (and, where known, ``airborne`` = (toe-off,
+    landing) times, s: the synthetic swings)."""
+    from scipy.ndimage import gaussian_filter1d
+
+    dt = float(np.median(np.diff(t)))
+    sm = [gaussian_filter1d(np.nan_to_num(np.asarray(a, float), nan=np.nanmean(a)), SEGMENT_SMOOTHING_S / dt)
+          for a in (thigh_deg, knee_deg)]
+    near = np.abs(t - t_over_s) <= CROSSING_PEAK_WINDOW_S
+    if airborne is not None:
+        near &= (t >= airborne[0]) & (t <= airborne[1])
+    win = np.flatnonzero(near)
+    i_th = int(win[np.argmax(sm[0][win])])
+    i_kn = int(win[np.argmax(sm[1][win])])
+    return float(t[_walk_to_minimum(sm[0], i_th, -1)]), float(t[_walk_to_minimum(sm[1], i_kn, +1)])
+
+
+def foot_crossing_measures(t: np.ndarray, thigh_deg: np.ndarray, knee_deg: np.ndarray, toe_xz: np.ndarray,
+                           ankle_xz: np.ndarray, box: tuple[float, float, float],
+                           airborne: tuple[float, float] | None = None) -> dict:
+    """One crossing swing's foot over the obstacle ``box`` = (near edge x, far edge x, top z), mm:
+
+    ``toe_clearance_mm`` (lowest toe height above the top while the toe is over the obstacle, the heights at
+    the edges interpolated), ``malleolus_obstacle_mm`` (nearest approach of the malleolus to the obstacle's
+    side-view rectangle; 0 = inside it), ``toe_over_share`` / ``toe_peak_share`` (share of the segment,
+    :func:`crossing_segment`, at which the toe passes the near edge / is highest), ``t_over_s`` and the
+    segment ``t0_s``, ``t1_s``. NaN measures where the toe never passes the near edge."""
+    x0, x1, top = box
+    t_over = _first_crossing_s(t, toe_xz[:, 0], x0)
+    keys = ("toe_clearance_mm", "malleolus_obstacle_mm", "toe_over_share", "toe_peak_share", "t_over_s", "t0_s",
+            "t1_s")
+    if not np.isfinite(t_over):
+        return dict.fromkeys(keys, float("nan"))
+    t0, t1 = crossing_segment(t, thigh_deg, knee_deg, t_over, airborne)
+    seg = (t >= t0) & (t <= t1)
+    if seg.sum() < 3:  # no swing around the toe's passage (peaks not where a swing has them)
+        return dict.fromkeys(keys, float("nan")) | {"t_over_s": t_over}
+    heights = [np.interp(_first_crossing_s(t, toe_xz[:, 0], xe), t, toe_xz[:, 1]) for xe in (x0, x1)
+               if np.isfinite(_first_crossing_s(t, toe_xz[:, 0], xe))]
+    over = seg & (toe_xz[:, 0] >= x0) & (toe_xz[:, 0] <= x1)
+    heights += list(toe_xz[over, 1])
+    ank = ankle_xz[seg]
+    gap_x = np.maximum(np.maximum(x0 - ank[:, 0], ank[:, 0] - x1), 0.0)
+    toe_seg = np.where(np.isfinite(toe_xz[seg, 1]), toe_xz[seg, 1], -np.inf)
+    return {"toe_clearance_mm": float(np.nanmin(heights) - top),
+            "malleolus_obstacle_mm": float(np.nanmin(np.hypot(gap_x, np.maximum(ank[:, 1] - top, 0.0)))),
+            "toe_over_share": (t_over - t0) / (t1 - t0),
+            "toe_peak_share": float((t[seg][np.argmax(toe_seg)] - t0) / (t1 - t0)),
+            "t_over_s": t_over, "t0_s": t0, "t1_s": t1}
+
+
+def crossing_measures(t: np.ndarray, legs: dict, pelvis_xz: np.ndarray, box: tuple[float, float, float],
+                      pelvic_tilt_deg: np.ndarray | None = None) -> dict:
+    """Feet and pelvis of one crossing: ``legs`` = ``{"leading": {...}, "trailing": {...}}``, each with
+    ``thigh_deg``, ``knee_deg``, ``toe_xz``, ``ankle_xz`` (optionally ``airborne``). Returns ``{role: foot measures + pelvis_to_obstacle_mm
+    (pelvis x minus the near edge at the toe-over time: < 0 = pelvis before the obstacle) +
+    pelvis_rise_at_toe_over_mm (pelvis height then above its standing height, the median over the first
+    :data:`STANDING_S`)}`` and ``"crossing"``: ``pelvis_excursion_mm`` (peak-to-peak pelvis height from the
+    lead segment's start to the trailing segment's end), ``pelvis_drop_at_lead_landing_mm`` (standing height
+    minus the height at the lead segment's end), ``lead_ankle_ahead_of_pelvis_at_landing_mm`` and, where
+    given, ``pelvic_tilt_range_deg`` / ``pelvic_tilt_mean_deg`` over the span."""
+    out = {}
+    for role in FOOT_ROLES:
+        leg = legs[role]
+        m = foot_crossing_measures(t, leg["thigh_deg"], leg["knee_deg"], leg["toe_xz"], leg["ankle_xz"], box,
+                                   leg.get("airborne"))
+        m["pelvis_to_obstacle_mm"] = (float(np.interp(m["t_over_s"], t, pelvis_xz[:, 0]) - box[0])
+                                      if np.isfinite(m["t_over_s"]) else float("nan"))
+        out[role] = m
+    span = (t >= out["leading"]["t0_s"]) & (t <= out["trailing"]["t1_s"])
+    nan = float("nan")
+    z_stand = float(np.nanmedian(pelvis_xz[t <= t[0] + STANDING_S, 1]))
+    for m in out.values():
+        m["pelvis_rise_at_toe_over_mm"] = (float(np.interp(m["t_over_s"], t, pelvis_xz[:, 1])) - z_stand
+                                           if np.isfinite(m["t_over_s"]) else nan)
+    t_land = out["leading"]["t1_s"]
+    cross = {"pelvis_excursion_mm": float(np.nanmax(pelvis_xz[span, 1]) - np.nanmin(pelvis_xz[span, 1]))
+             if span.any() else nan,
+             "pelvis_drop_at_lead_landing_mm": (z_stand - float(np.interp(t_land, t, pelvis_xz[:, 1]))
+                                                if np.isfinite(t_land) else nan),
+             "lead_ankle_ahead_of_pelvis_at_landing_mm": (
+                 float(np.interp(t_land, t, legs["leading"]["ankle_xz"][:, 0]) - np.interp(t_land, t, pelvis_xz[:, 0]))
+                 if np.isfinite(t_land) else nan)}
+    if pelvic_tilt_deg is not None and span.any():
+        cross["pelvic_tilt_range_deg"] = float(np.nanmax(pelvic_tilt_deg[span]) - np.nanmin(pelvic_tilt_deg[span]))
+        cross["pelvic_tilt_mean_deg"] = float(np.nanmean(pelvic_tilt_deg[span]))
+    out["crossing"] = cross
+    return out
+
+
+def kiel_measures(motion_tsv, config=None, floor_slope_mm_per_mm: float | None = None) -> dict:
+    """:func:`crossing_measures` of the Kiel recording (right leg leading: :mod:`obstacle_phase.datasets.kiel`,
+    :func:`~obstacle_phase.datasets.kiel.crossing_kinematics`)."""
+    from obstacle_phase.datasets.kiel import crossing_kinematics
+
+    k = crossing_kinematics(motion_tsv, config, floor_slope_mm_per_mm)
+    box = (0.0, k["length_mm"], k["top_mm"])
+    legs = {role: k[side] for role, side in (("leading", "R"), ("trailing", "L"))}
+    return crossing_measures(k["t_s"], legs, k["pelvis_xz"], box, k["pelvic_tilt_deg"])
+
+
+def synthetic_crossing_measures(cfg: SynthConfig, subjects: Sequence, seed: int,
+                                n_per_subject: int | None = None) -> list[dict]:
+    """:func:`crossing_measures` of the default synthetic trials (trial ``i`` of subject ``s``: the kinematics
+    of ``stage_rng(seed, "synth", s.id, i)``, as the data stage draws them), one dict per trial; the pelvis is
+    the model's iliac-crest point, the foot its sole's toe tip and its malleolus."""
+    from obstacle_phase.synth.generator import simulate
+
+    out = []
+    for subject in subjects:
+        for i in range(cfg.trials_per_subject if n_per_subject is None else n_per_subject):
+            sim = simulate(subject, cfg, stage_rng(seed, "synth", subject.id, i))
+            plan = sim["plan"]
+            legs = {}
+            swings = {s.kind: s for s in plan["swings"]}
+            for role, leg, kind in (("leading", "R", "lead"), ("trailing", "L", "trail")):
+                d = sim["legs"][leg]
+                legs[role] = {"thigh_deg": np.rad2deg(d["theta"]), "knee_deg": np.rad2deg(d["kappa"]),
+                              "toe_xz": d["toe_xz"], "ankle_xz": d["ankle_xz"],
+                              "airborne": (swings[kind].t_off_s, swings[kind].t_land_s)}
+            tilt = sim.get("pelvic_tilt_deg")
+            out.append(crossing_measures(sim["t_s"], legs, sim["pelvis_xz"],
+                                         (plan["x_near"], plan["x_far"], plan["height"]), tilt))
+    return out
+
+
+#: the foot rows pool every obstacle height (``height_mm`` 0), as the duration rows: the Kiel obstacle is one
+#: height (~205 mm marker height), the synthetic default trials draw theirs (150-300 mm)
+FOOT_HEIGHT_MM = 0
+#: pelvis heights: within this of the one Kiel crossing. A stated choice: one crossing gives no between-trial
+#: SD; 25 mm is half the model's former cap on the pelvis drop (``pelvis_max_drop_mm`` 50, "a few centimetres")
+PELVIS_HEIGHT_TOL_MM = 25.0
+
+
+def _band(lo: float, hi: float, real: float) -> tuple[float, float]:
+    return min(lo, real), max(hi, real)
+
+
+def foot_rows(real: dict, synth: list[dict], young_adult_share: float) -> pd.DataFrame:
+    """Rows (:data:`TABLE_COLUMNS`, ``height_mm`` :data:`FOOT_HEIGHT_MM`, ``joint`` ``toe``/``malleolus``/
+    ``pelvis``) comparing the feet and pelvis over the obstacle: ``real`` = :func:`kiel_measures`, ``synth`` =
+    :func:`synthetic_crossing_measures`. Per role:
+
+    - ``clearance_min_mm`` (toe) / ``obstacle_distance_min_mm`` (malleolus): the synthetic minimum over the
+      trials; target > 0 (every foot above the obstacle, every malleolus outside it);
+    - ``clearance_median_mm`` (toe): target the published band (Sci Rep 2022, older adults) with its lower
+      end times ``young_adult_share`` (young adults clear less: the generator's own share), widened to the
+      Kiel value; ``obstacle_distance_median_mm`` (malleolus): the published band (J Sports Sci Med 2014)
+      widened to the Kiel value;
+    - ``over_share`` / ``peak_share`` (toe): median share of the segment at which the toe passes the near edge /
+      is highest, within :data:`FOOT_SHARE_TOL` of Kiel's;
+    - ``to_obstacle_at_toe_over_mm`` (pelvis): within :data:`PELVIS_DISTANCE_TOL_MM`; ``rise_at_toe_over_mm``
+      (pelvis, above standing): within :data:`PELVIS_HEIGHT_TOL_MM`.
+
+    Role ``crossing``: pelvis ``excursion_mm``, ``drop_at_lead_landing_mm``, ``lead_ankle_ahead_at_landing_mm``
+    (within :data:`PELVIS_HEIGHT_TOL_MM` / :data:`PELVIS_DISTANCE_TOL_MM`) and ``tilt_range_deg`` (synthetic /
+    real ratio in :data:`SD_RATIO_RANGE`; the model's pelvis does not tilt where it has no tilt: 0)."""
+    rows = []
+    n_s = len(synth)
+
+    def arr(role, key):
+        v = np.array([s[role].get(key, np.nan) for s in synth], float)
+        return v[np.isfinite(v)]
+
+    def add(role, joint, measure, r, s, value, target, holds):
+        rows.append({"height_mm": FOOT_HEIGHT_MM, "role": role, "subjects": "kiel sub-pp003", "joint": joint,
+                     "measure": measure, "real": float(r), "synthetic": float(s), "value": float(value),
+                     "target": target, "holds": bool(holds), "n_real": 1, "n_synthetic": n_s,
+                     "real_population": KIEL_FOOT_POPULATION})
+
+    for role in FOOT_ROLES:
+        rr = real[role]
+        c = arr(role, "toe_clearance_mm")
+        add(role, "toe", "clearance_min_mm", rr["toe_clearance_mm"], c.min(), c.min(), "> 0 (every trial)",
+            c.min() > 0 and len(c) == n_s)
+        lo, hi = PUBLISHED_TOE_CLEARANCE_MM[role]
+        lo, hi = _band(young_adult_share * lo, hi, rr["toe_clearance_mm"])
+        med = float(np.median(c))
+        add(role, "toe", "clearance_median_mm", rr["toe_clearance_mm"], med, med, f"{lo:.0f}-{hi:.0f}",
+            lo <= med <= hi)
+        m = arr(role, "malleolus_obstacle_mm")
+        add(role, "malleolus", "obstacle_distance_min_mm", rr["malleolus_obstacle_mm"], m.min(), m.min(),
+            "> 0 (every trial)", m.min() > 0 and len(m) == n_s)
+        lo, hi = _band(*PUBLISHED_MALLEOLUS_MM[role], rr["malleolus_obstacle_mm"])
+        med = float(np.median(m))
+        add(role, "malleolus", "obstacle_distance_median_mm", rr["malleolus_obstacle_mm"], med, med,
+            f"{lo:.0f}-{hi:.0f}", lo <= med <= hi)
+        for key, measure in (("toe_over_share", "over_share"), ("toe_peak_share", "peak_share")):
+            med = float(np.median(arr(role, key)))
+            add(role, "toe", measure, rr[key], med, med - rr[key], f"|synthetic - real| <= {FOOT_SHARE_TOL:g}",
+                abs(med - rr[key]) <= FOOT_SHARE_TOL)
+        for key, measure, tol in (("pelvis_to_obstacle_mm", "to_obstacle_at_toe_over_mm", PELVIS_DISTANCE_TOL_MM),
+                                  ("pelvis_rise_at_toe_over_mm", "rise_at_toe_over_mm", PELVIS_HEIGHT_TOL_MM)):
+            med = float(np.median(arr(role, key)))
+            add(role, "pelvis", measure, rr[key], med, med - rr[key], f"|synthetic - real| <= {tol:g}",
+                abs(med - rr[key]) <= tol)
+    rc = real["crossing"]
+    for key, measure, tol in (("pelvis_excursion_mm", "excursion_mm", PELVIS_HEIGHT_TOL_MM),
+                              ("pelvis_drop_at_lead_landing_mm", "drop_at_lead_landing_mm", PELVIS_HEIGHT_TOL_MM),
+                              ("lead_ankle_ahead_of_pelvis_at_landing_mm", "lead_ankle_ahead_at_landing_mm",
+                               PELVIS_DISTANCE_TOL_MM)):
+        med = float(np.median(arr("crossing", key)))
+        add("crossing", "pelvis", measure, rc[key], med, med - rc[key], f"|synthetic - real| <= {tol:g}",
+            abs(med - rc[key]) <= tol)
+    if "pelvic_tilt_range_deg" in rc:
+        t = arr("crossing", "pelvic_tilt_range_deg")
+        med = float(np.median(t)) if len(t) else 0.0
+        lo, hi = SD_RATIO_RANGE
+        ratio = med / rc["pelvic_tilt_range_deg"]
+        add("crossing", "pelvis", "tilt_range_deg", rc["pelvic_tilt_range_deg"], med, ratio,
+            f"{lo:g}-{hi:g} x real", lo <= ratio <= hi)
+    return pd.DataFrame(rows, columns=TABLE_COLUMNS)
