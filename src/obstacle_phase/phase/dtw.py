@@ -22,6 +22,8 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
+from obstacle_phase.phase.simd_row import LANES, LP_H, LP_HI, LP_LO, LP_ROWS, LP_SLOPE, LP_UNION, simd_row
+
 #: normalisation codes shared with :mod:`obstacle_phase.phase.search`
 NORM_PATH, NORM_SUM, NORM_NONE = 0, 1, 2
 #: local-cost codes: |x - y|, (x - y)**2, and |x - segment(y_j, y_j+1)| (distance to the piecewise-linear
@@ -384,3 +386,157 @@ def make_work_nb(n_lanes, m_cols):
     """:func:`make_work` inside compiled code."""
     return Work(np.empty((2, n_lanes, m_cols)), np.empty((2, n_lanes, m_cols), dtype=np.int64),
                 np.empty((2, n_lanes, m_cols)), np.empty((n_lanes, 4)))
+
+
+# ----------------------------------------------------------------------------- lane-parallel (SIMD) kernel
+class SimdWork(NamedTuple):
+    """Buffers of :func:`banded_open_end_simd` for M = len(RS') columns, the lane index innermost: one cell of
+    every lane is one vector. Column j lives at index j + 1 (index 0 is the column left of 0, a sentinel)."""
+
+    #: (2, M + 1, LANES) accumulated costs by row parity
+    rows: np.ndarray
+    #: (2, M + 1, LANES) int64 path lengths
+    plen: np.ndarray
+    #: (2, M + 1, LANES) the transformed reference's segment bounds (0: min, 1: max) per lane
+    seg: np.ndarray
+    #: (LP_ROWS, LANES) per-lane band state (:mod:`obstacle_phase.phase.simd_row`)
+    lanep: np.ndarray
+    #: (LANES, 4) per-lane result: RES_COST, RES_END, RES_RAW, RES_FRAC
+    res: np.ndarray
+
+
+def make_simd_work(m_cols: int) -> SimdWork:
+    """Buffers for :func:`banded_open_end_simd` over ``m_cols`` RS' columns (zeroed: the lanes a pass leaves off
+    compute on finite values, then masked)."""
+    return SimdWork(np.zeros((2, m_cols + 1, LANES)), np.zeros((2, m_cols + 1, LANES), dtype=np.int64),
+                    np.zeros((2, m_cols + 1, LANES)), np.zeros((LP_ROWS, LANES)), np.zeros((LANES, 4)))
+
+
+@nb.njit(cache=True, nogil=True)
+def make_simd_work_nb(m_cols):
+    """:func:`make_simd_work` inside compiled code."""
+    return SimdWork(np.zeros((2, m_cols + 1, LANES)), np.zeros((2, m_cols + 1, LANES), dtype=np.int64),
+                    np.zeros((2, m_cols + 1, LANES)), np.zeros((LP_ROWS, LANES)), np.zeros((LANES, 4)))
+
+
+@nb.njit(cache=True, nogil=True)
+def _fill_segments_simd(rs, s_y, t_y, j_max, segment, seg, lane):
+    """:func:`fill_segments` into the lane-innermost layout (column j at index j + 1)."""
+    m_cols = rs.shape[0]
+    fa = s_y * (rs[0] - t_y)
+    for j in range(j_max + 1):
+        fb = s_y * (rs[j + 1] - t_y) if j + 1 < m_cols else fa
+        if segment:
+            seg[0, j + 1, lane] = min(fa, fb)
+            seg[1, j + 1, lane] = max(fa, fb)
+        else:
+            seg[0, j + 1, lane] = fa
+            seg[1, j + 1, lane] = fa
+        fa = fb
+
+
+@nb.njit(cache=True, nogil=True)
+def _best_end_simd(cs, rs, s_y, t_y, rows, plen, p, lane, a, b, cost_mode, norm):
+    """:func:`best_end` on the lane-innermost layout."""
+    n_rows = cs.shape[0]
+    m_cols = rs.shape[0]
+    best_norm = np.inf
+    best = -1
+    best_raw = np.inf
+    for j in range(a, b + 1):
+        raw = rows[p, j + 1, lane]
+        if norm == NORM_PATH:
+            v = raw / plen[p, j + 1, lane]
+        elif norm == NORM_SUM:
+            v = raw / (n_rows + j + 1)
+        else:
+            v = raw
+        if v < best_norm:
+            best_norm = v
+            best = j
+            best_raw = raw
+    frac = 0.0
+    if cost_mode == COST_SEGMENT and 0 <= best < m_cols - 1:
+        ya = s_y * (rs[best] - t_y)
+        yb = s_y * (rs[best + 1] - t_y)
+        if yb != ya:
+            frac = (cs[n_rows - 1] - ya) / (yb - ya)
+            if frac < 0.0:
+                frac = 0.0
+            elif frac > 1.0:
+                frac = 1.0
+    return PassResult(best_norm, best, best_raw, frac)
+
+
+@nb.njit(cache=True, nogil=True)
+def banded_open_end_simd(cs, rs, l1, s_y, t_y, n_matched, n_lanes, band, end_lo, end_hi, abandon_at, work):
+    """:func:`banded_open_end_lanes` for up to ``LANES`` transforms ``(s_y[q], t_y[q])`` each with its OWN window
+    ``n_matched[q]`` (so its own band), computed as vectors across the lanes: lane q's result is bit for bit
+    that of a one-lane pass at ``(s_y[q], t_y[q], n_matched[q])``.
+
+    Every lane walks the union of the live lanes' bands; a cell outside a lane's own band is its sentinel (+inf,
+    path length 0: what its one-lane pass reads outside its band), so each lane's arithmetic is its one-lane
+    pass's, and one vector operation does it for every lane (:func:`obstacle_phase.phase.simd_row.simd_row`,
+    which also moves the bands row by row). Lanes ``n_lanes .. LANES - 1`` are off (results NO_MATCH).
+    ``abandon_at``: as :func:`banded_open_end_lanes` (every lane NO_MATCH once no lane can fall below it).
+    ``work``: :class:`SimdWork`; ``work.res[q]`` receives lane q's result. Returns lane 0's :class:`PassResult`.
+
+    Cost: a row of the union for every lane at about the price of one lane's row (the union of nearby windows is
+    a little wider than one band); measured in docs/estimator.md, "Speed, fourth round"."""
+    n_rows = cs.shape[0]
+    m_cols = rs.shape[0]
+    band_min, band_frac, warp_penalty, cost_mode, norm = band
+    rows, plen, seg, lanep, res = work
+    segment = cost_mode == COST_SEGMENT
+    sq = cost_mode == COST_SQUARED
+    shift = 0.5 if segment else 0.0
+    inf = np.inf
+    for q in range(LANES):
+        res[q, RES_COST] = inf
+        res[q, RES_END] = -1.0
+        res[q, RES_RAW] = inf
+        res[q, RES_FRAC] = 0.0
+        if q < n_lanes:
+            slope, h, hi0, j_max = band_geometry(n_rows, m_cols, l1, n_matched[q], band_min, band_frac)
+            lanep[LP_SLOPE, q] = slope
+            lanep[LP_H, q] = h
+            lanep[LP_LO, q] = 0.0
+            lanep[LP_HI, q] = hi0
+            _fill_segments_simd(rs, s_y[q], t_y[q], j_max, segment, seg, q)
+        else:
+            lanep[LP_SLOPE, q] = 0.0
+            lanep[LP_H, q] = 0.0
+            lanep[LP_LO, q] = inf  # off
+            lanep[LP_HI, q] = -inf
+    lanep[LP_UNION, 0] = 0.0  # the union of the row before row 0: empty
+    lanep[LP_UNION, 1] = -1.0
+    bounded = abandon_at < inf and warp_penalty >= 0.0
+    e_max = min(end_hi, m_cols - 1)
+    if norm == NORM_PATH:
+        denom = float(n_rows + e_max)
+    elif norm == NORM_SUM:
+        denom = float(n_rows + e_max + 1)
+    else:
+        denom = 1.0
+    for i in range(n_rows):
+        row_min = simd_row(rows, plen, seg, lanep, i, l1, n_rows, m_cols, cs[i], shift, warp_penalty, sq)
+        if np.isnan(row_min):  # every lane off
+            return NO_MATCH
+        if bounded and row_min / denom >= abandon_at:
+            return NO_MATCH
+    p = (n_rows - 1) & 1
+    first = NO_MATCH
+    for q in range(n_lanes):
+        lo = lanep[LP_LO, q]
+        hi = lanep[LP_HI, q]
+        if lo <= hi:  # the lane is live (its last row's band)
+            a = max(end_lo, int(lo))
+            b = min(end_hi, int(hi))
+            one = _best_end_simd(cs, rs, s_y[q], t_y[q], rows, plen, p, q, a, b, cost_mode, norm)
+            res[q, RES_COST] = one.cost
+            res[q, RES_END] = one.end
+            res[q, RES_RAW] = one.raw
+            res[q, RES_FRAC] = one.frac
+            if q == 0:
+                first = one
+    return first

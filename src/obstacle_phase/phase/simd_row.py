@@ -1,0 +1,247 @@
+"""One row of the lane-parallel DTW kernel as explicit LLVM vector code (:func:`simd_row`).
+
+:func:`obstacle_phase.phase.dtw.banded_open_end_simd` runs ``LANES`` DTW passes at once; its buffers hold the
+lane index innermost (``[row parity][column][lane]``), so that one cell of every lane is one vector. numba
+leaves LLVM's SLP vectoriser off and fully unrolls a constant 4-iteration lane loop before the loop vectoriser
+sees it (checked in the optimised assembly: scalar ``vminsd``), so the row's recursion is written here as an
+``@intrinsic`` that emits ``<LANES x double>`` / ``<LANES x i64>`` operations directly.
+
+Every operation is the one numba emits for the one-lane kernel's Python, lane by lane: ``max(a, b)`` is
+``select(b > a, b, a)`` and ``min(a, b)`` ``select(b < a, b, a)`` (numba's ``do_minmax``), ``abs`` is
+``llvm.fabs``, comparisons are ordered, no fast-math flags (so no FMA contraction): each lane's results are
+bit for bit those of :func:`obstacle_phase.phase.dtw.banded_open_end_lanes` for that lane alone.
+"""
+
+from __future__ import annotations
+
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
+
+#: lanes per vector: four float64 fill a 256-bit register (AVX2; AVX-512 machines run it the same)
+LANES = 4
+#: rows of the per-lane state array ``lanep`` (LANES columns each): the band of the row about to be computed
+#: (first and last column, as floats; +inf / -inf once the lane is off), the band's slope and half width, the
+#: row minimum (written by :func:`simd_row`), and in row LP_UNION the previous row's union [lo, hi]
+LP_LO, LP_HI, LP_SLOPE, LP_H, LP_ROWMIN, LP_UNION = 0, 1, 2, 3, 4, 5
+#: rows of ``lanep``
+LP_ROWS = 6
+
+
+def _vec(builder, ptr, idx, vty):
+    return builder.bitcast(builder.gep(ptr, [idx]), vty.as_pointer())
+
+
+@intrinsic
+def simd_row(typingctx, rows, plen, seg, lanep, i, l1, n_rows, m_cols, xi, shift, wp, sq):
+    """Row ``i`` of every lane of :func:`obstacle_phase.phase.dtw.banded_open_end_simd`; returns the row minimum
+    over the lanes (NaN when every lane is off: the pass has no match).
+
+    Per lane q, as the one-lane kernel does it: a band [lo, hi] (``lanep[LP_LO], lanep[LP_HI]``) with lo > hi
+    switches the lane off (its one-lane pass returns NO_MATCH there); the row walks the union of the live lanes'
+    bands, and lane q's cell is ``cell_step(local_cost(...))`` inside its own band and its sentinel (+inf, path
+    length 0) outside; the previous row's cells that this row reads outside the previous union are set to the
+    sentinel first; then (unless this is the last row) ``band_next`` moves every lane's band to row i + 1.
+
+    ``rows``, ``plen``, ``seg``: C-contiguous (2, m_cols + 1, LANES) float64 / int64 / float64 buffers (column j
+    at index j + 1; ``seg[0]``, ``seg[1]``: the segment bounds); ``lanep``: (LP_ROWS, LANES) float64."""
+    for a in (rows, plen, seg, lanep):
+        if not isinstance(a, types.Array) or a.layout != "C":
+            raise TypeError("simd_row: C-contiguous arrays expected")
+    sig = types.float64(rows, plen, seg, lanep, i, l1, n_rows, m_cols, xi, shift, wp, sq)
+
+    def codegen(context, builder, signature, args):
+        ats = signature.args
+        i64 = ir.IntType(64)
+        dbl = ir.DoubleType()
+        vd = ir.VectorType(dbl, LANES)
+        vi = ir.VectorType(i64, LANES)
+        rows_p, plen_p, seg_p, lp_p = (context.make_array(ats[k])(context, builder, args[k]).data
+                                       for k in range(4))
+        i_i, l1_i, nr_i, m_i = (context.cast(builder, args[k], ats[k], types.int64) for k in range(4, 8))
+        xi_f, shift_f, wp_f = (context.cast(builder, args[k], ats[k], types.float64) for k in range(8, 11))
+        sq_b = context.cast(builder, args[11], ats[11], types.boolean)
+
+        def ci(x):
+            return ir.Constant(i64, x)
+
+        def cd(x):
+            return ir.Constant(dbl, x)
+
+        def splat(x, vty):
+            v = ir.Constant(vty, ir.Undefined)
+            for q in range(LANES):
+                v = builder.insert_element(v, x, ci(q))
+            return v
+
+        def const(x, vty, ety):
+            return ir.Constant(vty, [ir.Constant(ety, x)] * LANES)
+
+        def vmax(a, b):  # numba's max(a, b): select(b > a, b, a)
+            return builder.select(builder.fcmp_ordered(">", b, a), b, a)
+
+        def vmin(a, b):  # numba's min(a, b): select(b < a, b, a)
+            return builder.select(builder.fcmp_ordered("<", b, a), b, a)
+
+        def lane_row(k):
+            return _vec(builder, lp_p, ci(k * LANES), vd)
+
+        def hreduce(v, f):
+            acc = builder.extract_element(v, ci(0))
+            for q in range(1, LANES):
+                acc = f(acc, builder.extract_element(v, ci(q)))
+            return acc
+
+        def vfunc(name):
+            return cgutils.get_or_insert_function(builder.module, ir.FunctionType(vd, [vd]),
+                                                  f"llvm.{name}.v{LANES}f64")
+
+        fabs, floor, ceil = vfunc("fabs"), vfunc("floor"), vfunc("ceil")
+        step = ci(LANES)
+        inf = float("inf")
+        zero_d, one_d, half_d, inf_d = (const(x, vd, dbl) for x in (0.0, 1.0, 0.5, inf))
+        ninf_d = const(-inf, vd, dbl)
+        zero_i, one_i = const(0, vi, i64), const(1, vi, i64)
+        cols = builder.add(m_i, ci(1))
+        stride = builder.mul(cols, step)  # one row parity, flat
+        p_i = builder.and_(i_i, ci(1))
+        base_p = builder.mul(p_i, stride)
+        base_r = builder.mul(builder.sub(ci(1), p_i), stride)
+
+        # the lanes' bands for this row; a lane whose band is empty is off from here on
+        lo = builder.load(lane_row(LP_LO), align=8)
+        hi = builder.load(lane_row(LP_HI), align=8)
+        off = builder.fcmp_ordered(">", lo, hi)
+        lo = builder.select(off, inf_d, lo)
+        hi = builder.select(off, ninf_d, hi)
+        slope = builder.load(lane_row(LP_SLOPE), align=8)
+        h = builder.load(lane_row(LP_H), align=8)
+        lo_u = hreduce(lo, lambda a, b: builder.select(builder.fcmp_ordered("<", b, a), b, a))
+        hi_u = hreduce(hi, lambda a, b: builder.select(builder.fcmp_ordered(">", b, a), b, a))
+        result = cgutils.alloca_once_value(builder, cd(float("nan")))
+        with builder.if_then(builder.fcmp_ordered("<=", lo_u, hi_u)):
+            LO = builder.fptosi(lo_u, i64)
+            HI = builder.fptosi(hi_u, i64)
+
+            def centre_of(row):  # band_centre: float(i) in the extension, l1 + (i - l1) slope after it
+                ext = splat(builder.sitofp(row, dbl), vd)
+                line = builder.fadd(splat(builder.sitofp(l1_i, dbl), vd),
+                                    builder.fmul(splat(builder.sitofp(builder.sub(row, l1_i), dbl), vd), slope))
+                return builder.select(splat(builder.icmp_signed("<", row, l1_i), ir.VectorType(ir.IntType(1),
+                                                                                             LANES)), ext, line)
+
+            centre = centre_of(i_i)
+            shift_s = splat(shift_f, vd)
+            lo_f = builder.fadd(lo, shift_s)
+            hi_f = builder.fadd(hi, shift_s)
+            # sentinels: this row reads the previous one at LO - 1 .. HI; outside its union [plo, phi]: +inf
+            u_p = _vec(builder, lp_p, ci(LP_UNION * LANES), vd)
+            u = builder.load(u_p, align=8)
+            plo = builder.fptosi(builder.extract_element(u, ci(0)), i64)
+            phi = builder.fptosi(builder.extract_element(u, ci(1)), i64)
+
+            def sentinel(col):  # column col (index col + 1) of the previous row
+                o = builder.add(base_r, builder.mul(builder.add(col, ci(1)), step))
+                builder.store(inf_d, _vec(builder, rows_p, o, vd), align=8)
+                builder.store(zero_i, _vec(builder, plen_p, o, vi), align=8)
+
+            with builder.if_then(builder.icmp_signed("<", builder.sub(LO, ci(1)), plo)):
+                sentinel(builder.sub(LO, ci(1)))
+            first = builder.add(phi, ci(1))
+            first = builder.select(builder.icmp_signed(">", LO, first), LO, first)
+            with cgutils.for_range_slice(builder, first, builder.add(HI, ci(1)), ci(1), inc=True) as (col, _):
+                sentinel(col)
+            u_new = builder.insert_element(builder.insert_element(u, lo_u, ci(0)), hi_u, ci(1))
+            builder.store(u_new, u_p, align=8)
+
+            o0 = builder.mul(builder.add(LO, ci(1)), step)
+            cur0 = builder.add(base_p, o0)
+            prev0 = builder.add(base_r, o0)
+            slo0 = o0
+            shi0 = builder.add(stride, o0)
+            n_cells = builder.add(builder.sub(HI, LO), ci(1))
+            xi_s, wp_s = splat(xi_f, vd), splat(wp_f, vd)
+            sq_s = splat(sq_b, ir.VectorType(ir.IntType(1), LANES))
+            dprev = builder.sub(prev0, step)
+            diag0 = builder.load(_vec(builder, rows_p, dprev, vd), align=8)
+            diag_len0 = builder.load(_vec(builder, plen_p, dprev, vi), align=8)
+            # row 0: D[0, j] = c(0, j) + D[0, j - 1], D[0, -1] = 0 (the general step with +inf above gives it)
+            left0 = builder.select(builder.icmp_signed("==", i_i, ci(0)), zero_d, inf_d)
+            jf0 = splat(builder.fadd(lo_u, shift_f), vd)
+
+            entry = builder.block
+            head = builder.append_basic_block("simd_row.head")
+            body = builder.append_basic_block("simd_row.body")
+            done = builder.append_basic_block("simd_row.done")
+            builder.branch(head)
+            builder.position_at_end(head)
+            k = builder.phi(i64)
+            jf = builder.phi(vd)
+            left = builder.phi(vd)
+            left_len = builder.phi(vi)
+            diag = builder.phi(vd)
+            diag_len = builder.phi(vi)
+            rmin = builder.phi(vd)
+            k.add_incoming(ci(0), entry)
+            jf.add_incoming(jf0, entry)
+            left.add_incoming(left0, entry)
+            left_len.add_incoming(zero_i, entry)
+            diag.add_incoming(diag0, entry)
+            diag_len.add_incoming(diag_len0, entry)
+            rmin.add_incoming(inf_d, entry)
+            builder.cbranch(builder.icmp_signed("<", k, n_cells), body, done)
+
+            builder.position_at_end(body)
+            off = builder.mul(k, step)
+            lo_j = builder.load(_vec(builder, seg_p, builder.add(slo0, off), vd), align=8)
+            hi_j = builder.load(_vec(builder, seg_p, builder.add(shi0, off), vd), align=8)
+            # local_cost: max(max(lo_j - xi, xi - hi_j), 0.0), squared when sq, plus the soft band's penalty
+            c = vmax(vmax(builder.fsub(lo_j, xi_s), builder.fsub(xi_s, hi_j)), zero_d)
+            c = builder.fmul(c, builder.select(sq_s, c, one_d))
+            dist = builder.fsub(builder.call(fabs, [builder.fsub(jf, centre)]), half_d)
+            c = builder.fadd(c, builder.fmul(wp_s, vmax(dist, zero_d)))
+            # cell_step: up and diagonal combined first, the plain recursion's ties
+            cur_o = builder.add(cur0, off)
+            prev_o = builder.add(prev0, off)
+            up = builder.load(_vec(builder, rows_p, prev_o, vd), align=8)
+            up_len = builder.load(_vec(builder, plen_p, prev_o, vi), align=8)
+            dle = builder.fcmp_ordered("<=", diag, up)
+            t = builder.select(dle, diag, up)
+            t_len = builder.select(dle, diag_len, up_len)
+            take = builder.select(dle, builder.fcmp_ordered("<=", t, left), builder.fcmp_ordered("<", t, left))
+            d_new = builder.fadd(c, vmin(t, left))
+            len_new = builder.add(builder.select(take, t_len, left_len), one_i)
+            # outside the lane's own band: its sentinel (+inf, path length 0)
+            inb = builder.and_(builder.fcmp_ordered(">=", jf, lo_f), builder.fcmp_ordered("<=", jf, hi_f))
+            d_new = builder.select(inb, d_new, inf_d)
+            len_new = builder.select(inb, len_new, zero_i)
+            builder.store(d_new, _vec(builder, rows_p, cur_o, vd), align=8)
+            builder.store(len_new, _vec(builder, plen_p, cur_o, vi), align=8)
+            rmin_new = vmin(rmin, d_new)
+            body_end = builder.block
+            k.add_incoming(builder.add(k, ci(1)), body_end)
+            jf.add_incoming(builder.fadd(jf, one_d), body_end)
+            left.add_incoming(d_new, body_end)
+            left_len.add_incoming(len_new, body_end)
+            diag.add_incoming(up, body_end)
+            diag_len.add_incoming(up_len, body_end)
+            rmin.add_incoming(rmin_new, body_end)
+            builder.branch(head)
+
+            builder.position_at_end(done)
+            builder.store(rmin, lane_row(LP_ROWMIN), align=8)
+            builder.store(hreduce(rmin, lambda a, b: builder.select(builder.fcmp_ordered("<", b, a), b, a)),
+                          result)
+            # band_next for every lane: the centre of row i + 1, never left of this row's lo
+            nxt = builder.add(i_i, ci(1))
+            with builder.if_then(builder.icmp_signed("<", nxt, nr_i)):
+                nc = centre_of(nxt)
+                nlo = vmax(vmax(builder.call(floor, [builder.fsub(nc, h)]), zero_d), lo)
+                top = splat(builder.sitofp(builder.sub(m_i, ci(1)), dbl), vd)
+                nhi = vmin(builder.call(ceil, [builder.fadd(nc, h)]), top)
+                builder.store(nlo, lane_row(LP_LO), align=8)
+                builder.store(nhi, lane_row(LP_HI), align=8)
+        return builder.load(result)
+
+    return sig, codegen

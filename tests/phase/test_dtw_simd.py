@@ -1,0 +1,102 @@
+"""The lane-parallel DTW kernel (dtw.banded_open_end_simd): every lane bit for bit its own one-lane pass."""
+
+import numpy as np
+import pytest
+
+from obstacle_phase.phase.dtw import (
+    COST_ABS,
+    COST_SEGMENT,
+    COST_SQUARED,
+    LANES,
+    NORM_NONE,
+    NORM_PATH,
+    NORM_SUM,
+    Band,
+    banded_open_end_lanes,
+    banded_open_end_simd,
+    make_simd_work,
+    make_work,
+)
+
+
+def _one(cs, rs, l1, s_y, t_y, nm, band, end_lo, end_hi, abandon_at=np.inf):
+    work = make_work(1, rs.size)
+    r = banded_open_end_lanes(cs, rs, l1, np.full(1, s_y), np.full(1, t_y), 1, nm, band, end_lo, end_hi,
+                              abandon_at, work)
+    return (r.cost, float(r.end), r.raw, r.frac)
+
+
+def _case(seed):
+    rng = np.random.default_rng(700 + seed)
+    l1, n, m = int(rng.integers(0, 12)), int(rng.integers(4, 60)), int(rng.integers(8, 110))
+    cs = np.cumsum(rng.normal(0.5, 1, l1 + n))
+    rs = np.cumsum(rng.normal(0.5, 1, l1 + m))
+    s_y, t_y = rng.uniform(0.8, 1.25, LANES), rng.uniform(-3, 3, LANES)
+    if seed % 3 == 0:  # the compass search's case: one window for every lane
+        nm = np.full(LANES, rng.uniform(1, m))
+    elif seed % 3 == 1:  # the start points': windows a few samples apart
+        nm = np.clip(rng.uniform(1, m) + np.array([0.0, -4.0, 4.0, 10.0][:LANES]), 1, m)
+    else:  # anywhere
+        nm = rng.uniform(1, m, LANES)
+    band = (rng.uniform(1, 3), rng.uniform(0, 0.1), rng.uniform(0, 2))
+    end_lo = l1 + int(rng.integers(0, 3))
+    end_hi = int(rng.integers(end_lo, l1 + m))
+    return rng, l1, cs, rs, s_y, t_y, nm, band, end_lo, end_hi
+
+
+@pytest.mark.parametrize("mode", [COST_ABS, COST_SEGMENT, COST_SQUARED])
+@pytest.mark.parametrize("norm", [NORM_PATH, NORM_SUM, NORM_NONE])
+@pytest.mark.parametrize("seed", range(12))
+def test_every_lane_is_bit_for_bit_its_own_one_lane_pass(mode, norm, seed):
+    # each lane has its own transform AND its own window (so its own band); the kernel walks the union of the
+    # bands, so a lane's cells outside its band must be exactly its sentinels for this to hold
+    _rng, l1, cs, rs, s_y, t_y, nm, (bmin, bfrac, pen), end_lo, end_hi = _case(seed)
+    band = Band(bmin, bfrac, pen, mode, norm)
+    work = make_simd_work(rs.size)
+    for n_lanes in range(1, LANES + 1):
+        first = banded_open_end_simd(cs, rs, l1, s_y, t_y, nm, n_lanes, band, end_lo, end_hi, np.inf, work)
+        for q in range(LANES):
+            got = tuple(work.res[q])
+            if q < n_lanes:
+                assert got == _one(cs, rs, l1, s_y[q], t_y[q], nm[q], band, end_lo, end_hi), (n_lanes, q)
+            else:  # lanes left off: no match
+                assert got == (np.inf, -1.0, np.inf, 0.0)
+        assert tuple(first) == _one(cs, rs, l1, s_y[0], t_y[0], nm[0], band, end_lo, end_hi)
+
+
+@pytest.mark.parametrize("mode", [COST_ABS, COST_SEGMENT, COST_SQUARED])
+@pytest.mark.parametrize("seed", range(12))
+def test_abandon_bound_cuts_only_when_no_lane_can_beat_it(mode, seed):
+    # with the bound, a sweep either gives every lane's full result or (when no lane can fall below the bound)
+    # no match for every lane; a bound above every lane's cost never cuts
+    rng, l1, cs, rs, s_y, t_y, nm, (bmin, bfrac, pen), end_lo, end_hi = _case(seed)
+    band = Band(bmin, bfrac, pen, mode, NORM_PATH)
+    full = [_one(cs, rs, l1, s_y[q], t_y[q], nm[q], band, end_lo, end_hi) for q in range(LANES)]
+    best = min(f[0] for f in full)
+    work = make_simd_work(rs.size)
+    above = banded_open_end_simd(cs, rs, l1, s_y, t_y, nm, LANES, band, end_lo, end_hi, best * 1.0001 + 1e-12,
+                                 work)
+    assert tuple(above) == full[0] and [tuple(r) for r in work.res] == full
+    for bound in (best * rng.uniform(0.3, 1.0), best * 0.5):
+        banded_open_end_simd(cs, rs, l1, s_y, t_y, nm, LANES, band, end_lo, end_hi, bound, work)
+        got = [tuple(r) for r in work.res]
+        if got != full:
+            assert all(g == (np.inf, -1.0, np.inf, 0.0) for g in got)
+            assert all(f[0] >= bound for f in full)  # the cut was exact: no lane could have beaten it
+    # every local cost far above the bound: cut for every lane
+    far = cs + 100.0 + np.ptp(rs)
+    cut = banded_open_end_simd(far, rs, l1, s_y, t_y, nm, LANES, band, end_lo, end_hi, 1.0, work)
+    assert cut.end == -1 and all(work.res[:, 1] == -1)
+
+
+def test_the_row_kernel_is_vector_code():
+    # the point of the kernel: one vector operation per cell for every lane (numba would otherwise emit scalar
+    # code: its SLP vectoriser is off), visible in the optimised LLVM IR
+    cs, rs = np.linspace(0, 30, 40), np.linspace(0, 40, 80)
+    work = make_simd_work(rs.size)
+    band = Band(2.0, 0.05, 1.0, COST_SEGMENT, NORM_PATH)
+    banded_open_end_simd(cs, rs, 10, np.ones(LANES), np.zeros(LANES), np.full(LANES, 30.0), LANES, band, 10, 79,
+                         np.inf, work)
+    ir = banded_open_end_simd.inspect_llvm(banded_open_end_simd.signatures[0])
+    vec = f"<{LANES} x double>"
+    assert f"fcmp ole {vec}" in ir and f"fadd {vec}" in ir and f"select <{LANES} x i1>" in ir
