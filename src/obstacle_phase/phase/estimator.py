@@ -90,6 +90,8 @@ from obstacle_phase.phase.dtw import (
     COST_ABS,
     COST_SEGMENT,
     COST_SQUARED,
+    LANES,
+    LP_ROWS,
     NORM_NONE,
     NORM_PATH,
     NORM_SUM,
@@ -107,6 +109,7 @@ from obstacle_phase.phase.extension import (
 from obstacle_phase.phase.onset import NEW_MIN, ONSET, OnsetDetector
 from obstacle_phase.phase.search import (
     OUT_LEN,
+    SCRATCH_ROWS,
     SearchSpec,
     grid_search,
     heuristic_search,
@@ -194,9 +197,10 @@ def prepare_cs(t_buf, v_buf, k, n, l1, case, amplitude, decay_k, num_cycles, dec
  _RESTART_MAX_PROGRESS, _N_SPEC,
  # offsets of the arrays in the arena
  _O_T, _O_V, _O_CS, _O_RS, _O_ROWS, _O_SEG, _O_RES, _O_SCRATCH, _O_OUT, _O_SPEC, _O_KNEE, _O_RESULT,
+ _O_SROWS, _O_SSEG, _O_SLANEP, _O_SRES,
  # the swing's state (reset by PhaseEstimator._start_swing_state)
  _UPDATES, _CONSECUTIVE, _CASE, _PREV_SY, _PREV_NM, _PREV_DTY, _PREV_COST, _PREV_END, _PREV_ELAPSED, _ALIGN_N,
- _ALIGN_V, _CS_START, _PROGRESS, _K, _HEADER) = range(58)
+ _ALIGN_V, _CS_START, _PROGRESS, _K, _HEADER) = range(62)
 #: what swing_core's result vector holds (what an Estimate needs)
 _RESULT_FIELDS = ("progress", "knee_command_deg", "match_end", "t_y", "s_y", "s_x", "case", "cost", "evaluations")
 _new_tuple = tuple.__new__
@@ -312,13 +316,24 @@ def swing_core(a, plen, t, v, drop, mode):
     o = int(a[_O_RES])
     res = a[o:o + 16].reshape(4, 4)
     o = int(a[_O_SCRATCH])
-    scratch = a[o:o + 55].reshape(11, 5)
+    scratch = a[o:o + 5 * SCRATCH_ROWS].reshape(SCRATCH_ROWS, 5)
+    # the lane-parallel kernel's buffers (dtw.SimdWork); ``plen`` holds both kernels' path lengths
+    o = int(a[_O_SROWS])
+    srows = a[o:o + 2 * (cols + 1) * LANES].reshape(2, cols + 1, LANES)
+    o = int(a[_O_SSEG])
+    sseg = a[o:o + 2 * (cols + 1) * LANES].reshape(2, cols + 1, LANES)
+    o = int(a[_O_SLANEP])
+    slanep = a[o:o + LP_ROWS * LANES].reshape(LP_ROWS, LANES)
+    o = int(a[_O_SRES])
+    sres = a[o:o + 4 * LANES].reshape(LANES, 4)
+    plen1 = plen[:8 * cols].reshape(2, 4, cols)
+    splen = plen[8 * cols:8 * cols + 2 * (cols + 1) * LANES].reshape(2, cols + 1, LANES)
     o = int(a[_O_OUT])
     out = a[o:o + OUT_LEN]
     o = int(a[_O_SPEC])
     spec = a[o:o + int(a[_N_SPEC])]
     if a[_GRID] != 0.0:
-        grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, rows, plen, seg, res, scratch, out)
+        grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, rows, plen1, seg, res, scratch, out)
     else:
         short_first = int(a[_SHORT_FIRST])
         first_updates = updates < short_first
@@ -336,8 +351,8 @@ def swing_core(a, plen, t, v, drop, mode):
                          0 if first_updates else scan_points,
                          # after a poor match the whole s_y scan runs (a drifted s_y is rescued at once)
                          scan_points if rescan else scan_per_update,
-                         updates * scan_per_update, sy_step, sy_min_step, end_lo, end_hi, spec, rows, plen, seg,
-                         res, scratch, out)
+                         updates * scan_per_update, sy_step, sy_min_step, end_lo, end_hi, spec, rows, plen1, seg,
+                         res, srows, splen, sseg, slanep, sres, scratch, out)
     a[_UPDATES] = updates + 1
     cost = out[0]
     end = int(out[1])
@@ -474,17 +489,20 @@ class PhaseEstimator:
         # the arena (see swing_core): the constants, the swing's state, then every buffer, allocated once per
         # estimator (never per update)
         sizes = [("t", cap), ("v", cap), ("cs", l1 + n), ("rs", 2 * cols), ("rows", 8 * cols), ("seg", 8 * cols),
-                 ("res", 16), ("scratch", 55), ("out", OUT_LEN), ("spec", spec.size), ("knee", mk),
-                 ("result", len(_RESULT_FIELDS))]
+                 ("res", 16), ("scratch", 5 * SCRATCH_ROWS), ("out", OUT_LEN), ("spec", spec.size), ("knee", mk),
+                 ("result", len(_RESULT_FIELDS)), ("srows", 2 * (cols + 1) * LANES), ("sseg", 2 * (cols + 1) * LANES),
+                 ("slanep", LP_ROWS * LANES), ("sres", 4 * LANES)]
         offsets = {}
         pos = _HEADER
         for name, size in sizes:
             offsets[name] = pos
             pos += size
         a = self._arena = np.zeros(pos)
-        self._plen = np.zeros((2, 4, cols), dtype=np.int64)  # the kernel's path lengths (int64)
+        # the kernels' path lengths (int64): the 4-lane kernel's (2, 4, cols), then the lane-parallel one's
+        self._plen = np.zeros(8 * cols + 2 * (cols + 1) * LANES, dtype=np.int64)
         (a[_O_T], a[_O_V], a[_O_CS], a[_O_RS], a[_O_ROWS], a[_O_SEG], a[_O_RES], a[_O_SCRATCH], a[_O_OUT], a[_O_SPEC],
-         a[_O_KNEE], a[_O_RESULT]) = (offsets[name] for name, _ in sizes)
+         a[_O_KNEE], a[_O_RESULT], a[_O_SROWS], a[_O_SSEG], a[_O_SLANEP], a[_O_SRES]) = (offsets[name]
+                                                                                    for name, _ in sizes)
 
         def view(name, size, shape=None):
             o = offsets[name]
@@ -500,10 +518,10 @@ class PhaseEstimator:
         view("spec", spec.size)[:] = spec
         self._cs = view("cs", l1 + n)
         # the DTW kernel's buffers (4 lanes: the compass directions)
-        self._work = Work(view("rows", 8 * cols, (2, 4, cols)), self._plen, view("seg", 8 * cols, (2, 4, cols)),
-                          view("res", 16, (4, 4)))
+        self._work = Work(view("rows", 8 * cols, (2, 4, cols)), self._plen[:8 * cols].reshape(2, 4, cols),
+                          view("seg", 8 * cols, (2, 4, cols)), view("res", 16, (4, 4)))
         self._out = view("out", OUT_LEN)
-        self._scratch = view("scratch", 55, (11, 5))
+        self._scratch = view("scratch", 5 * SCRATCH_ROWS, (SCRATCH_ROWS, 5))
         self._result = view("result", len(_RESULT_FIELDS))
         self._buf = SwingBuffer(cap)
         self._buf.t = view("t", cap)  # the swing buffer's samples live in the arena too

@@ -29,7 +29,17 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
-from obstacle_phase.phase.dtw import RES_COST, RES_END, RES_FRAC, RES_RAW, Band, Work, banded_open_end_lanes
+from obstacle_phase.phase.dtw import (
+    RES_COST,
+    RES_END,
+    RES_FRAC,
+    RES_RAW,
+    Band,
+    SimdWork,
+    Work,
+    banded_open_end_lanes,
+    banded_open_end_simd,
+)
 
 
 class Match(NamedTuple):
@@ -51,18 +61,29 @@ class Match(NamedTuple):
     dty: float
     #: fraction of the end's reference segment (segment cost)
     end_fraction: float
+    #: DTW lanes actually computed, the speculative ones included (``evaluations`` counts the passes of the
+    #: search run one candidate after another, as before the lane-parallel kernel)
+    lanes_computed: float
+    #: kernel calls (a lane-parallel sweep of several lanes is one)
+    sweeps: float
 
 
 OUT_LEN = len(Match._fields)
 
 
+#: rows of :func:`make_scratch`'s array
+SCRATCH_ROWS = 21
+
+
 def make_scratch() -> np.ndarray:
     """The searches' small work arrays (a tied evaluation's result, the one-lane and the compass lanes'
-    transforms and results) in one preallocated (11, 5) array, so that an update allocates nothing (eight
-    small allocations cost ~1.2 us per update, measured: docs/estimator.md). Rows: the compass lanes' results
-    (0-3, as ``Work.res``), their s_y, t_y, t_y offsets and directions (4-7, directions as floats), a tied
-    evaluation's result (8), the one-lane transform s_y, t_y (9, 10; column 0)."""
-    return np.zeros((11, 5))
+    transforms and results) in one preallocated (SCRATCH_ROWS, 5) array, so that an update allocates nothing
+    (eight small allocations cost ~1.2 us per update, measured: docs/estimator.md). Rows: the compass lanes'
+    results (0-3, as ``Work.res``), their s_y, t_y, t_y offsets and directions (4-7, directions as floats), a
+    tied evaluation's result (8), the one-lane transform s_y, t_y (9, 10; column 0), the lane-parallel
+    kernel's s_y, t_y and windows (11-13), the lanes' tie chains (14-17: cost, end, fraction, window, raw, as
+    :func:`_eval_tied`'s result), their pass counts (18), which lanes' chains still run (19) and the slot of a sweep -> lane (20)."""
+    return np.zeros((SCRATCH_ROWS, 5))
 
 
 class SearchSpec(NamedTuple):
@@ -166,6 +187,8 @@ def grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, rows, p
                     out[7] = dty
                     out[8] = fr
     out[5] = evals
+    out[9] = evals
+    out[10] = evals
 
 
 @nb.njit(cache=True, nogil=True)
@@ -210,9 +233,71 @@ def _tie_continue(cs, rs, l1, m, sy, t_y, nm, c, e, raw, fr, sp, end_lo, end_hi,
 
 
 @nb.njit(cache=True, nogil=True)
+def _ties_lockstep(cs, rs, l1, m, n, lane_sy, lane_ty, nm0, first, sp, end_lo, end_hi, swork, scratch):
+    """:func:`_tie_continue` for ``n`` lanes at once: lane q's chain starts from its first pass ``first[q]``
+    (``Work.res`` columns) at ``(lane_sy[q], lane_ty[q], nm0[q])``; every tie iteration of every lane whose chain
+    still runs is one lane of one :func:`banded_open_end_simd` sweep. Writes lane q's :func:`_eval_tied` result
+    into ``scratch[14 + q]`` and its number of tie passes into ``scratch[18, q]`` (each exactly what
+    :func:`_tie_continue` gives for that lane alone); returns the number of sweeps."""
+    st = scratch[14:18]
+    passes = scratch[18]
+    running = scratch[19]
+    s_sy = scratch[11]
+    s_ty = scratch[12]
+    s_nm = scratch[13]
+    slot = scratch[20]  # sweep slot -> lane
+    for q in range(n):
+        st[q, 0] = first[q, RES_COST]
+        st[q, 1] = first[q, RES_END]
+        st[q, 2] = first[q, RES_FRAC]
+        st[q, 3] = nm0[q]
+        st[q, 4] = first[q, RES_RAW]
+        passes[q] = 0.0
+        running[q] = 1.0
+    sweeps = 0
+    for _ in range(sp.tie_iterations):
+        k = 0
+        for q in range(n):
+            if running[q] == 0.0:
+                continue
+            if st[q, 1] < 0:
+                running[q] = 0.0
+                continue
+            nm1 = _clip(st[q, 1] + st[q, 2] - l1 + 1.0, 1.0, float(m))
+            if abs(nm1 - st[q, 3]) < 0.25:
+                running[q] = 0.0
+                continue
+            s_sy[k] = lane_sy[q]
+            s_ty[k] = lane_ty[q]
+            s_nm[k] = nm1
+            slot[k] = q
+            k += 1
+        if k == 0:
+            break
+        banded_open_end_simd(cs, rs, l1, s_sy, s_ty, s_nm, k, sp.band, end_lo, end_hi, np.inf, swork)
+        sweeps += 1
+        res = swork.res
+        for s in range(k):
+            q = int(slot[s])
+            passes[q] += 1.0
+            c = res[s, RES_COST]
+            if c < st[q, 0]:
+                st[q, 0] = c
+                st[q, 1] = res[s, RES_END]
+                st[q, 2] = res[s, RES_FRAC]
+                st[q, 3] = s_nm[s]
+                st[q, 4] = res[s, RES_RAW]
+            else:
+                running[q] = 0.0
+    for q in range(n):
+        st[q, 0] = st[q, 0] + sp.sy_prior_deg * abs(lane_sy[q] - 1.0)
+    return sweeps
+
+
+@nb.njit(cache=True, nogil=True)
 def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_points, sy_scan_points,
                      sy_scan_count, sy_scan_offset, sy_step, sy_min_step, end_lo, end_hi, spec, rows, plen, seg,
-                     lane_out, scratch, out):
+                     lane_out, srows, splen, sseg, slanep, sres, scratch, out):
     """Coarse-to-fine search for the best (s_y, s_x, t_y); writes the best match into ``out`` (see module).
 
     1. Start from ``(sy0, nm0)``, the previous update's s_y and its window predicted forward at constant
@@ -224,14 +309,23 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
        (:func:`_eval_tied`), so s_x is optimised along with it.
 
     ``spec``: a :func:`pack_spec` array; ``rows, plen, seg, lane_out``: the arrays of a
-    :class:`obstacle_phase.phase.dtw.Work` of 4 lanes; ``scratch``: :func:`make_scratch`'s array; the best
-    match goes into ``out`` (:class:`Match`).
+    :class:`obstacle_phase.phase.dtw.Work` of 4 lanes; ``srows, splen, sseg, slanep, sres``: those of a
+    :class:`obstacle_phase.phase.dtw.SimdWork`; ``scratch``: :func:`make_scratch`'s array; the best match goes
+    into ``out`` (:class:`Match`).
+
+    Independent passes run as lanes of one :func:`obstacle_phase.phase.dtw.banded_open_end_simd` sweep (bit for
+    bit each lane's own pass): the four start points (one transform, four windows) and their tie chains in
+    lock-step, the compass directions (one window) and, speculatively, every direction's tie chain (the
+    sequential search computes them lazily until the first improvement; the others' results are discarded).
+    Candidates are then taken in the sequential order, so every result is that of the sequential search, and
+    ``evaluations`` counts the passes it computes (``lanes_computed`` the lanes actually computed).
     """
     sp = unpack_spec(spec)
     sy_min, sy_max, sx_probe = sp.sy_min, sp.sy_max, sp.sx_probe_samples
     ty_search, ty_range, max_evals = sp.ty_search, sp.ty_range_deg, sp.max_evaluations
     band = sp.band
     work = Work(rows, plen, seg, lane_out)
+    swork = SimdWork(srows, splen, sseg, slanep, sres)
     # the work arrays: rows of ``scratch`` (:func:`make_scratch`)
     res = scratch[8]
     one_sy = scratch[9]
@@ -253,17 +347,46 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
     best_raw = np.inf
     best_sy = sy
     best_nm = nm
-    for k in range(n_starts):
+    # the first four (one transform, four windows): one lane-parallel sweep, their tie chains in lock-step,
+    # then taken in order
+    s_sy = scratch[11]
+    s_ty = scratch[12]
+    s_nm = scratch[13]
+    t_y0 = _ty(rs_start, cs_start, sy, dty)
+    for k in range(4):
+        s_sy[k] = sy
+        s_ty[k] = t_y0
+    s_nm[0] = nm
+    s_nm[1] = _clip(nm - sx_probe, 1.0, float(m))
+    s_nm[2] = _clip(nm + sx_probe, 1.0, float(m))
+    # a longer forward probe: the window cost is not convex in n' (a flat start, a plateau)
+    s_nm[3] = _clip(nm + 2.5 * sx_probe, 1.0, float(m))
+    banded_open_end_simd(cs, rs, l1, s_sy, s_ty, s_nm, 4, band, end_lo, end_hi, np.inf, swork)
+    lane_res = scratch[0:4, 0:4]
+    lane_nm = scratch[7]  # free until the compass (its directions)
+    for k in range(4):
+        lane_nm[k] = s_nm[k]
+        for c in range(4):
+            lane_res[k, c] = sres[k, c]
+    lane_sy0 = scratch[4]
+    lane_ty0 = scratch[5]
+    for k in range(4):
+        lane_sy0[k] = sy
+        lane_ty0[k] = t_y0
+    sweeps = 1 + _ties_lockstep(cs, rs, l1, m, 4, lane_sy0, lane_ty0, lane_nm, lane_res, sp, end_lo, end_hi, swork,
+                                scratch)
+    computed = 4
+    for k in range(4):
+        tie = scratch[14 + k]
+        evals += 1 + int(scratch[18, k])
+        computed += int(scratch[18, k])
+        if tie[0] < best_c:
+            best_c, best_e, best_fr, best_nm, best_raw = tie[0], tie[1], tie[2], tie[3], tie[4]
+            best_sy = sy
+    for k in range(4, n_starts):
         tsy = sy
         tnm = nm
-        if k == 1:
-            tnm = _clip(nm - sx_probe, 1.0, float(m))
-        elif k == 2:
-            tnm = _clip(nm + sx_probe, 1.0, float(m))
-        elif k == 3:
-            # a longer forward probe: the window cost is not convex in n' (a flat start, a plateau)
-            tnm = _clip(nm + 2.5 * sx_probe, 1.0, float(m))
-        elif k >= 4 and k < 4 + n_scan:
+        if k >= 4 and k < 4 + n_scan:
             # global scan of s_y: the tied cost has several local minima in s_y (amplitude against timing);
             # ``sy_scan_count`` of the ``sy_scan_points`` grid values per call, rotating with the offset, so
             # that every value is visited every few updates at a fraction of the cost
@@ -286,8 +409,13 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
                 if c < best_cc:
                     best_cc = c
                     tnm = cand
-        evals += _eval_tied(cs, rs, l1, m, cs_start, rs_start, tsy, tnm, dty, sp, end_lo, end_hi, work, one_sy,
-                            one_ty, res)
+            computed += coarse_points
+            sweeps += coarse_points
+        e_k = _eval_tied(cs, rs, l1, m, cs_start, rs_start, tsy, tnm, dty, sp, end_lo, end_hi, work, one_sy,
+                         one_ty, res)
+        evals += e_k
+        computed += e_k
+        sweeps += e_k
         if res[0] < best_c:
             best_c, best_e, best_fr, best_nm, best_raw = res[0], res[1], res[2], res[3], res[4]
             best_sy = tsy
@@ -301,10 +429,12 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
     n_dirs = 4 if ty_search else 2
     last_dir = 0
     back = -1  # the direction that leads straight back to the point just left (-1: none)
-    # the compass directions share the window n', so their first passes run together in one fused sweep
-    # (:func:`banded_open_end_lanes`, bit-identical to one pass each); they are then taken in the same order as
-    # one after another would, so the result is exactly that of the sequential search. ``evals`` counts what
-    # the sequential search would have run (it bounds the loop), ``spent`` every pass computed.
+    # the compass directions share the window n', so their first passes run together in one lane-parallel
+    # sweep (bit-identical to one pass each), and so do their tie chains (speculatively: the sequential search
+    # stops at the first improvement); they are then taken in the same order as one after another would, so the
+    # result is exactly that of the sequential search. ``evals`` counts what the sequential search would have
+    # run (it bounds the loop), ``spent`` the passes the search computed before the lane-parallel kernel (the
+    # directions' first passes fused, their tie passes lazily: ``evaluations``), ``computed`` every lane.
     lane_sy = scratch[4]
     lane_ty = scratch[5]
     lane_dty = scratch[6]
@@ -339,16 +469,26 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
             lane_dir[n_lanes] = d
             n_lanes += 1
         if n_lanes > 0:
-            banded_open_end_lanes(cs, rs, l1, lane_sy, lane_ty, n_lanes, nm, band, end_lo, end_hi, np.inf, work)
-            lane_res[:n_lanes] = lane_out[:n_lanes]
+            for q in range(n_lanes):
+                s_nm[q] = nm
+            banded_open_end_simd(cs, rs, l1, lane_sy, lane_ty, s_nm, n_lanes, band, end_lo, end_hi, np.inf, swork)
+            for q in range(n_lanes):
+                for c in range(4):
+                    lane_res[q, c] = sres[q, c]
+                s_nm[q] = nm
             spent += n_lanes
+            computed += n_lanes
+            sweeps += 1 + _ties_lockstep(cs, rs, l1, m, n_lanes, lane_sy, lane_ty, s_nm, lane_res, sp, end_lo,
+                                         end_hi, swork, scratch)
+            for q in range(n_lanes):
+                computed += int(scratch[18, q])
         for q in range(n_lanes):
             d = int(lane_dir[q])
             tsy = lane_sy[q]
             tty = lane_dty[q]
-            extra = _tie_continue(cs, rs, l1, m, tsy, lane_ty[q], nm, lane_res[q, RES_COST],
-                                  int(lane_res[q, RES_END]), lane_res[q, RES_RAW], lane_res[q, RES_FRAC], sp,
-                                  end_lo, end_hi, work, one_sy, one_ty, res)
+            extra = int(scratch[18, q])
+            for c in range(5):
+                res[c] = scratch[14 + q, c]
             evals += 1 + extra
             spent += extra
             if res[0] < best_c:
@@ -373,3 +513,5 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
     out[6] = best_raw
     out[7] = dty
     out[8] = best_fr
+    out[9] = computed
+    out[10] = sweeps
