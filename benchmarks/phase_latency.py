@@ -201,7 +201,20 @@ def _compile_drivers():
                 s += r.cost
         return s
 
-    return drive_minimal, drive_kernel
+    @nb.njit(nogil=True)
+    def drive_simd(kernel, reps, cs, rs, nms, spread, l1, n_lanes, sy, ty, band, work, lane_nm):
+        # the lane-parallel kernel: lane q's window nms[k] + spread[q] (spread 0: one window, as the compass)
+        s = 0.0
+        m = rs[0].shape[0] - l1
+        for _ in range(reps):
+            for k in range(len(cs)):
+                e = rs[k].shape[0] - 1
+                for q in range(lane_nm.shape[0]):
+                    lane_nm[q] = min(max(nms[k] + spread[q], 1.0), float(m))
+                s += kernel(cs[k], rs[k], l1, sy, ty, lane_nm, n_lanes, band, l1, e, np.inf, work).cost
+        return s
+
+    return drive_minimal, drive_kernel, drive_simd
 
 
 def kernel_inputs(trials, n_inputs=6):
@@ -234,15 +247,18 @@ def measure_kernels(trials, samples=9, target_s=0.004, extra=None, quiet=False):
     from obstacle_phase.phase import PhaseConfig
     from obstacle_phase.phase.dtw import (
         COST_SEGMENT,
+        LANES,
         NORM_PATH,
         Band,
         band_cells,
         banded_open_end_lanes,
+        banded_open_end_simd,
+        make_simd_work,
         make_work,
     )
 
     cfg = PhaseConfig()
-    drive_minimal, drive_kernel = _compile_drivers()
+    drive_minimal, drive_kernel, drive_simd = _compile_drivers()
     from numba.typed import List
 
     inputs = kernel_inputs(trials)
@@ -278,6 +294,25 @@ def measure_kernels(trials, samples=9, target_s=0.004, extra=None, quiet=False):
         drive_kernel(k, 1, cs, rs, nms, l1, lanes, sy, ty, band, work)
         runs[name] = ((lambda r, _k=k, _l=lanes: drive_kernel(_k, r, cs, rs, nms, l1, _l, sy, ty, band, work)),
                       cells * lanes)
+    # the lane-parallel kernel (the search's sweeps): one lane; four lanes at one window (the compass
+    # directions); four lanes at the start points' windows (n', n' -+ 4, n' + 10, one transform). Cells: the
+    # lanes' own band cells (useful work), not the union the kernel walks
+    swork = make_simd_work(m_cols)
+    lane_nm = np.empty(LANES)
+    m = m_cols - l1
+    probe = float(cfg.sx_probe_samples)
+    starts = np.array([0.0, -probe, probe, 2.5 * probe])
+    for name, lanes, spread, sy_l in (("simd, 1 lane", 1, np.zeros(LANES), sy), ("simd, 4 lanes", 4, np.zeros(LANES), sy),
+                                      ("simd, 4 windows", 4, starts, np.ones(LANES))):
+        lane_cells = sum(int(band_cells(c.size, r.size, l1, min(max(nm + d, 1.0), float(m)), band.band_min_samples,
+                                        band.band_fraction))
+                         for c, r, nm in zip(cs, rs, nms) for d in spread[:lanes])
+
+        def run(r, _l=lanes, _d=spread, _s=sy_l):
+            return drive_simd(banded_open_end_simd, r, cs, rs, nms, _d, l1, _l, _s, ty, band, swork, lane_nm)
+
+        run(1)
+        runs[name] = (run, lane_cells)
     reps = {name: reps_for(f) for name, (f, _c) in runs.items()}
     ns = {name: [] for name in runs}
     for _ in range(samples):  # interleaved: every sample of every kernel under the same load
@@ -413,11 +448,23 @@ def twin_search_functions(one_pass):
 
     env["banded_open_end_lanes"] = lanes
 
+    def simd(cs, rs, l1, s_y, t_y, n_matched, n_lanes, band, end_lo, end_hi, abandon_at, work):
+        # the lane-parallel kernel's lanes, one pass each (each lane has its own window)
+        first = None
+        for q in range(work.res.shape[0]):
+            r = (one_pass(cs, rs, l1, s_y[q], t_y[q], n_matched[q], band, end_lo, end_hi) if q < n_lanes
+                 else (np.inf, -1, np.inf, 0.0))
+            work.res[q, :] = r
+            first = r if first is None else first
+        return first
+
+    env["banded_open_end_simd"] = simd
+
     def rebind(fn):
         py = fn.py_func
         return types.FunctionType(py.__code__, env, py.__name__, py.__defaults__, py.__closure__)
 
-    for name in ("_one_pass", "_eval_tied", "_tie_continue", "_ty", "_clip"):
+    for name in ("_one_pass", "_eval_tied", "_tie_continue", "_ties_lockstep", "_ty", "_clip"):
         env[name] = rebind(getattr(search, name))
     return rebind(search.heuristic_search), rebind(search.grid_search)
 

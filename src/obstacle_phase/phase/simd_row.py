@@ -146,9 +146,16 @@ def simd_row(typingctx, rows, plen, seg, lanep, i, l1, n_rows, m_cols, xi, shift
                 builder.store(inf_d, _vec(builder, rows_p, o, vd), align=8)
                 builder.store(zero_i, _vec(builder, plen_p, o, vi), align=8)
 
-            with builder.if_then(builder.icmp_signed("<", builder.sub(LO, ci(1)), plo)):
-                sentinel(builder.sub(LO, ci(1)))
-            first = builder.add(phi, ci(1))
+            # branch-free for the usual case (a mispredicted branch per row cost more than the stores): column
+            # plo - 1 always (read when LO = plo) and phi + 1 .. phi + 3 (clamped to the last column); stores
+            # beyond HI are harmless (every row sets what it reads outside the previous union); a loop for the
+            # rest, which is empty unless the bands jump by more than three columns per row
+            sentinel(builder.sub(plo, ci(1)))
+            last = builder.sub(m_i, ci(1))
+            for d in (1, 2, 3):
+                col = builder.add(phi, ci(d))
+                sentinel(builder.select(builder.icmp_signed(">", col, last), last, col))
+            first = builder.add(phi, ci(4))
             first = builder.select(builder.icmp_signed(">", LO, first), LO, first)
             with cgutils.for_range_slice(builder, first, builder.add(HI, ci(1)), ci(1), inc=True) as (col, _):
                 sentinel(col)
@@ -210,11 +217,12 @@ def simd_row(typingctx, rows, plen, seg, lanep, i, l1, n_rows, m_cols, xi, shift
             t = builder.select(dle, diag, up)
             t_len = builder.select(dle, diag_len, up_len)
             take = builder.select(dle, builder.fcmp_ordered("<=", t, left), builder.fcmp_ordered("<", t, left))
+            # outside the lane's own band: its sentinel (+inf, path length 0); the local cost is set to +inf
+            # there, off the serial chain (+inf + min(t, left) is +inf: the predecessors are >= 0 or +inf)
+            inb = builder.and_(builder.fcmp_ordered(">=", jf, lo_f), builder.fcmp_ordered("<=", jf, hi_f))
+            c = builder.select(inb, c, inf_d)
             d_new = builder.fadd(c, vmin(t, left))
             len_new = builder.add(builder.select(take, t_len, left_len), one_i)
-            # outside the lane's own band: its sentinel (+inf, path length 0)
-            inb = builder.and_(builder.fcmp_ordered(">=", jf, lo_f), builder.fcmp_ordered("<=", jf, hi_f))
-            d_new = builder.select(inb, d_new, inf_d)
             len_new = builder.select(inb, len_new, zero_i)
             builder.store(d_new, _vec(builder, rows_p, cur_o, vd), align=8)
             builder.store(len_new, _vec(builder, plen_p, cur_o, vi), align=8)
