@@ -82,10 +82,10 @@ swing_share_of_cycle: 0.4
 # each double support as a share of the gait cycle (Perry & Burnfield 2010)
 double_support_share_of_cycle: 0.1
 # between-trial coefficient of variation of the trailing swing's duration beyond speed and travel (a factor 1
-# + cv z drawn per trial, clipped to 0.5-1.5), calibrated on the Awinda laps' trailing crossing swings (thigh
-# minimum to knee minimum: CV 15.7 %, n = 6): speed and travel alone gave 7.2 % (the lead's 7.7 % matches its
-# real 7.9 %); 0.09 gives 13.2 % (120 trials), larger values widened the trailing swing's shape envelope past
-# the Xu SD target (SD ratio 1.45-1.87 at 0.14)
+# + cv z drawn per trial, clipped to 0.5-1.5): speed and travel alone gave 7.2 %; 0.09 gives 14.7 % (120
+# trials), calibrated on the Awinda laps' right-leg crossing swings (CV 15.7 %, n = 6), lead-type swings (the
+# laps hold no trailing crossing: docs/realism.md); against all 11 Awinda crossing swings (12.6 %) 1.17 x.
+# Larger values widened the trailing swing's shape envelope past the Xu SD target (SD ratio 1.45-1.87 at 0.14)
 trail_swing_duration_cv: 0.09
 # standing still before the first step, s
 stand_before_s: 1.0

@@ -151,35 +151,67 @@ def test_awinda_swings_flag_crossings_and_the_other_legs_next_swing():
     np.testing.assert_allclose(np.sort(awinda_durations(a, RealConfig())), np.sort(cross.duration_s.to_numpy()))
 
 
-def test_kiel_swings_find_roles_durations_and_the_pelvis_speed(tmp_path):
+def _write_generated_omc(folder, rate_hz=200.0):
+    """A Kiel-layout OMC file (lAsis, lKne, lAnk, lHeel, lToe and the right side's) of one noise-free
+    generator trial (planted feet, known events): points in mm, x forward, y left, z up. Returns (motion_tsv,
+    sim)."""
     import sys
     from pathlib import Path
 
-    from scipy.signal import find_peaks
+    from obstacle_phase.rng import stage_rng
+    from obstacle_phase.synth.generator import simulate
+    from obstacle_phase.synth.kinematics import forward_kinematics
 
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "fixtures"))
-    from dataset_writers import write_bids_omc
+    from dataset_writers import write_bids_motion
 
-    from obstacle_phase.sim.realism import kiel_swings
+    cfg = SynthConfig()
+    sim = simulate(DataConfig().subjects[0], cfg, stage_rng(0, "test", "kiel"))
+    t_sim, body = sim["t_s"], sim["body"]
+    t = np.arange(0.0, t_sim[-1], 1.0 / rate_hz)
+    channels, cols = [], []
+    for side, lat in (("l", 90.0), ("r", -90.0)):
+        leg = sim["legs"][side.upper()]
+        knee, _ = forward_kinematics(sim["pelvis_xz"], leg["theta"], leg["kappa"], body.thigh_mm, body.shank_mm)
+        for name, xz, dy in (("Asis", sim["pelvis_xz"], 40.0), ("Kne", knee, 50.0), ("Ank", leg["ankle_xz"], 35.0),
+                             ("Heel", leg["heel_xz"], 0.0), ("Toe", leg["toe_xz"], 0.0)):
+            xyz = np.stack([np.interp(t, t_sim, xz[:, 0]), np.full(len(t), lat + np.sign(lat) * dy),
+                            np.interp(t, t_sim, xz[:, 1])], axis=1)
+            for j, c in enumerate("xyz"):
+                channels.append((f"{side}{name}_POS_{c}", "POS", "mm", f"{side}{name}", c))
+                cols.append(xyz[:, j])
+    path = write_bids_motion(folder, "sub-pp003_task-obstacleHigh_tracksys-omc", channels,
+                             np.stack(cols, axis=1), rate_hz)
+    return path, sim
 
-    motion, t, _, truth = write_bids_omc(tmp_path)
+
+def test_kiel_swings_find_roles_durations_pelvis_speed_and_foot_events(tmp_path):
+    from obstacle_phase.sim.realism import _segment, kiel_swings
+
+    motion, sim = _write_generated_omc(tmp_path)
     got = kiel_swings(motion)
-    # bids_walk: the right leg crosses half a stride before the left one; the pelvis moves at 1.2 m/s
+    # the generator's right leg leads, the left one trails
     assert got["leading"]["leg"] == "R" and got["trailing"]["leg"] == "L"
-    for role, side in (("leading", "r"), ("trailing", "l")):
-        th, kn = truth[side]["thigh_deg"], truth[side]["knee_deg"]
-        # the same segment on the true angles: thigh minimum before the crossing's thigh peak to the first
-        # knee minimum after its knee peak
-        p = max(find_peaks(th, prominence=10)[0], key=lambda i: kn[max(0, i - 80):i + 40].max())
-        k = max(0, p - 80) + int(np.argmax(kn[max(0, p - 80):p + 40]))
-        on = max(0, p - 160) + int(np.argmin(th[max(0, p - 160):p + 1]))
-        # onset within 3 frames (15 ms): the virtual (functional) knee is not the true knee centre
-        assert got[role]["onset_t_s"] == pytest.approx(t[on], abs=0.016)
-        # the fixture's knee rests on a flat minimum (8 deg) at landing, so the end is checked by value: the
-        # true knee at the found end is within 1 deg of its minimum after the peak, reached after the peak
-        i_end = int(np.searchsorted(t, got[role]["end_t_s"]))
-        assert i_end > k and kn[i_end] <= kn[k:k + 160].min() + 1.0
-        assert got[role]["pelvis_speed_mps"] == pytest.approx(1.2, abs=0.01)
+    t = sim["t_s"]
+    swings = {s.kind: s for s in sim["plan"]["swings"]}
+    px_mps = np.gradient(sim["pelvis_xz"][:, 0], t) / 1000.0
+    for role, leg, kind, t_from in (("leading", "R", "lead", swings["approach"].t_land_s),
+                                    ("trailing", "L", "trail", swings["lead"].t_land_s)):
+        summ = sim["summary"][kind]
+        t0, t1 = _segment(t, np.rad2deg(sim["legs"][leg]["theta"]), np.rad2deg(sim["legs"][leg]["kappa"]), t_from,
+                          summ["t_thigh_peak_s"], summ["t_knee_peak_s"])
+        # the model's angles are the marker angles: segment bounds within 3 frames at 200 Hz (detection
+        # smoothing over 50 ms and the frame grid)
+        assert got[role]["onset_t_s"] == pytest.approx(t0, abs=0.016)
+        assert got[role]["end_t_s"] == pytest.approx(t1, abs=0.016)
+        on = (t >= t0) & (t <= t1)
+        assert got[role]["pelvis_speed_mps"] == pytest.approx(px_mps[on].mean(), rel=0.02)
+        # foot events: the model's foot leaves at t_off and lands flat at t_land, at rest at both ends, so
+        # the 20 mm / 0.2 m/s ground band holds it on the ground a little after toe-off and from a little
+        # before the landing (measured: trailing toe 37 ms, its slowest lift; landings 9-18 ms), the detection
+        # smoothing blurs each by a frame or two (lead toe-off: -5 ms)
+        assert -0.01 <= got[role]["toe_off_t_s"] - swings[kind].t_off_s <= 0.05
+        assert -0.01 <= swings[kind].t_land_s - got[role]["heel_strike_t_s"] <= 0.05
 
 
 def test_kiel_rows_place_one_real_crossing_in_the_synthetic_population():
@@ -190,8 +222,10 @@ def test_kiel_rows_place_one_real_crossing_in_the_synthetic_population():
                            "leading_duration_s": 0.9 + 0.06 * rng.standard_normal(200),
                            "trailing_pelvis_speed_mps": np.full(200, 0.7) + 0.01 * rng.standard_normal(200),
                            "leading_pelvis_speed_mps": np.full(200, 0.7) + 0.01 * rng.standard_normal(200)})
-    real = {"trailing": {"duration_s": 0.72, "pelvis_speed_mps": 1.2},
-            "leading": {"duration_s": 1.3, "pelvis_speed_mps": 1.2}}
+    timing["trailing_airborne_s"], timing["leading_airborne_s"] = timing.trailing_duration_s, timing.leading_duration_s
+    timing["double_support_s"] = 0.13 + 0.02 * rng.standard_normal(200)
+    real = {"trailing": {"duration_s": 0.72, "pelvis_speed_mps": 1.2, "toe_off_t_s": 2.2, "heel_strike_t_s": 2.9},
+            "leading": {"duration_s": 1.3, "pelvis_speed_mps": 1.2, "toe_off_t_s": 0.8, "heel_strike_t_s": 2.0}}
     rows = kiel_rows(real, timing, "kiel").set_index(["role", "measure"])
     assert list(kiel_rows(real, timing, "kiel").columns) == TABLE_COLUMNS
     assert rows.loc[("trailing", "swing_duration_s"), "holds"]  # 0.3 SD from the synthetic mean
@@ -201,6 +235,10 @@ def test_kiel_rows_place_one_real_crossing_in_the_synthetic_population():
     assert not rows.loc[("trailing", "trail_lead_duration_ratio"), "holds"]
     assert rows.loc[("trailing", "pelvis_speed_trail_over_lead"), "real"] == pytest.approx(1.0)
     assert rows.loc[("trailing", "pelvis_speed_trail_over_lead"), "holds"]
+    # foot events: trailing airborne 0.7 s holds, the double support 2.2 - 2.0 = 0.2 s (3.5 SD) does not
+    assert rows.loc[("trailing", "airborne_s"), "real"] == pytest.approx(0.7) and rows.loc[("trailing", "airborne_s"), "holds"]
+    assert rows.loc[("trailing", "double_support_s"), "real"] == pytest.approx(0.2)
+    assert not rows.loc[("trailing", "double_support_s"), "holds"]
     assert (rows.n_real == 1).all() and (rows.n_synthetic == 200).all()
 
 

@@ -222,14 +222,17 @@ DURATION_POPULATION = ("Awinda laps (awinda-obstacle-laps, Data/Awinda IMUs/Test
 KIEL_POPULATION = ("Kiel recording (kiel2021-obstacle-bids, sub-pp003 obstacleHigh, Qualisys 200 Hz, one "
                    "crossing of a 205 mm obstacle, right leg leading): each leg's crossing swing (thigh minimum "
                    "to knee minimum, marker angles crest-knee-malleolus) and the pelvis (iliac markers) forward "
-                   "speed during it; one trial: the target is the synthetic population's mean +- "
-                   f"{SINGLE_TRIAL_TOL_SD:g} SD")
+                   "speed during it, feet events from the toe and heel markers; one trial: the target is the "
+                   f"synthetic population's mean +- {SINGLE_TRIAL_TOL_SD:g} SD. Kiel walks through the crossing, a "
+                   "synthetic trial stops one step after it (the pelvis speed ratio compares the two protocols)")
 
 
 def synthetic_timing(cfg: SynthConfig, subjects: Sequence, n_per_subject: int, seed: int) -> pd.DataFrame:
     """Synthetic swing timing, one row per trial: ``{trailing,leading}_duration_s`` (target segment: thigh
-    minimum to knee minimum, s) and ``{trailing,leading}_pelvis_speed_mps`` (mean forward pelvis speed over
-    that segment), obstacle heights drawn as configured. Trial ``i`` of subject ``s`` draws from
+    minimum to knee minimum, s), ``{trailing,leading}_pelvis_speed_mps`` (mean forward pelvis speed over
+    that segment), ``{trailing,leading}_airborne_s`` (the foot's toe-off to its landing),
+    ``{trailing,leading}_knee_{toe_off,landing}_deg`` and ``double_support_s`` (lead landing to trailing
+    toe-off), obstacle heights drawn as configured. Trial ``i`` of subject ``s`` draws from
     ``stage_rng(seed, "realism", "duration", s.id, i)``."""
     from obstacle_phase.synth.generator import simulate
 
@@ -249,6 +252,11 @@ def synthetic_timing(cfg: SynthConfig, subjects: Sequence, n_per_subject: int, s
                 on = (t >= t0) & (t <= t1)
                 row[f"{role}_duration_s"] = t1 - t0
                 row[f"{role}_pelvis_speed_mps"] = float(px_mps[on].mean())
+                # the foot's own events: it leaves at t_off, lands flat at t_land (the model has no heel strike)
+                row[f"{role}_airborne_s"] = swings[kind].t_land_s - swings[kind].t_off_s
+                for event, t_e in (("toe_off", swings[kind].t_off_s), ("landing", swings[kind].t_land_s)):
+                    row[f"{role}_knee_{event}_deg"] = float(np.rad2deg(np.interp(t_e, t, sim["legs"][leg]["kappa"])))
+            row["double_support_s"] = swings["trail"].t_off_s - swings["lead"].t_land_s
             rows.append(row)
     return pd.DataFrame(rows)
 
@@ -301,10 +309,12 @@ def awinda_durations(angles: pd.DataFrame, real_cfg) -> np.ndarray:
     return np.array([c.end_t_s - c.onset_t_s for c in detect_awinda_crossings(angles, real_cfg)])
 
 
-def kiel_swings(motion_tsv, window_s: float = 0.8, smoothing_s: float = 0.05) -> dict:
+def kiel_swings(motion_tsv, window_s: float = 0.8, smoothing_s: float = 0.05, foot_points=("{s}Toe", "{s}Heel"),
+                floor_band_mm: float = 20.0, slow_mps: float = 0.2) -> dict:
     """Each leg's crossing swing in the Kiel OMC recording ``motion_tsv``
     (:func:`obstacle_phase.datasets.kiel.omc_files`'s ``motion``): ``{role: {"leg", "onset_t_s", "end_t_s",
-    "duration_s", "pelvis_speed_mps", "knee_peak_deg"}}``, roles ``trailing`` / ``leading``.
+    "duration_s", "pelvis_speed_mps", "knee_peak_deg", "toe_off_t_s", "heel_strike_t_s"}}``, roles
+    ``trailing`` / ``leading``.
 
     Angles: METHOD section 2's marker angles of the canonical markers (:func:`obstacle_phase.io.bids.
     read_bids_mocap`: iliac crest, virtual knee, malleolus; occluded virtual-knee frames interpolated
@@ -312,12 +322,16 @@ def kiel_swings(motion_tsv, window_s: float = 0.8, smoothing_s: float = 0.05) ->
     (prominence 10 deg) with the highest knee flexion within half ``window_s`` before to a quarter after it;
     onset = the thigh minimum in the ``window_s`` before the peak, end = the first knee minimum (prominence 3
     deg) after the knee peak (the Xu / Awinda segment). The leg whose crossing swing comes first leads.
-    Pelvis speed: the mean iliac markers' forward velocity, averaged over the swing.
+    Pelvis speed: the mean iliac markers' forward velocity, averaged over the swing. Foot events from the toe
+    and heel markers (``foot_points``, ``{s}`` = ``l`` / ``r``): a marker is on the ground within
+    ``floor_band_mm`` of its lowest level (5th percentile of its height) while slower than ``slow_mps``
+    forward; toe-off = the toe's last frame on the ground before the knee peak, heel strike = the heel's first
+    after it (first contact: a heel that touches and bounces counts at its touch).
     """
     import warnings
 
     from obstacle_phase.errors import DataError
-    from obstacle_phase.io.bids import BidsUnitWarning, read_bids_mocap
+    from obstacle_phase.io.bids import BidsUnitWarning, position_factor_mm, read_bids_mocap, read_bids_motion
     from obstacle_phase.kinematics import leg_angles_deg, parse_vertical_axis, sagittal_frame
     from obstacle_phase.segmentation import smooth_for_detection
     from obstacle_phase.sim.real import _first_minimum, _peaks
@@ -325,6 +339,8 @@ def kiel_swings(motion_tsv, window_s: float = 0.8, smoothing_s: float = 0.05) ->
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", BidsUnitWarning)  # the m-that-is-mm correction, reported by import
         bm = read_bids_mocap(motion_tsv)
+        motion = read_bids_motion(motion_tsv)
+        factor = position_factor_mm(motion)
     mk, rate = bm.mocap.markers, float(bm.mocap.rate_hz)
     t = np.asarray(mk.t_s, float)
 
@@ -342,6 +358,21 @@ def kiel_swings(motion_tsv, window_s: float = 0.8, smoothing_s: float = 0.05) ->
                              trial_id=str(motion_tsv))
     speed = np.gradient(smooth_for_detection(pelvis @ fwd, rate, smoothing_s), t) / 1000.0
     w = round(window_s * rate)
+    points = motion.tracked_points("POS")
+
+    def on_ground(point: str) -> np.ndarray:
+        if point not in points:
+            raise DataError(f"{motion_tsv}: tracked point {point}: missing (expected it for the foot events)")
+        xyz = np.array(motion.xyz(point, "POS"), float) * factor
+        ok = np.isfinite(xyz).all(axis=1)
+        if ok.sum() < 2:
+            raise DataError(f"{motion_tsv}: tracked point {point}: expected it visible in the recording")
+        for c in range(3):
+            xyz[~ok, c] = np.interp(t[~ok], t[ok], xyz[ok, c])
+        z = smooth_for_detection(xyz @ up, rate, smoothing_s)
+        v = np.gradient(smooth_for_detection(xyz @ fwd, rate, smoothing_s), t) / 1000.0
+        return (z < np.percentile(z, 5) + floor_band_mm) & (np.abs(v) < slow_mps)
+
     found = {}
     for s in ("L", "R"):
         thigh, knee = leg_angles_deg(filled(f"{s}_ILIAC"), filled(f"{s}_EPICONDYLE"), filled(f"{s}_MALLEOLUS"),
@@ -359,9 +390,15 @@ def kiel_swings(motion_tsv, window_s: float = 0.8, smoothing_s: float = 0.05) ->
         lo = max(0, p - w)
         onset = lo + int(np.argmin(th[lo:p + 1]))
         end = _first_minimum(kn, k_peak, min(len(t) - 1, k_peak + w))
+        toe, heel = (on_ground(f.format(s=s.lower())) for f in foot_points)
+        before, after = np.flatnonzero(toe[:k_peak]), k_peak + np.flatnonzero(heel[k_peak:])
+        if not before.size or not after.size:
+            raise DataError(f"{motion_tsv}: foot markers of leg {s}: expected the foot on the ground before and "
+                            "after its crossing swing")
         found[s] = {"leg": s, "onset_t_s": float(t[onset]), "end_t_s": float(t[end]),
                     "duration_s": float(t[end] - t[onset]),
-                    "pelvis_speed_mps": float(speed[onset:end + 1].mean()), "knee_peak_deg": float(kn[k_peak])}
+                    "pelvis_speed_mps": float(speed[onset:end + 1].mean()), "knee_peak_deg": float(kn[k_peak]),
+                    "toe_off_t_s": float(t[before[-1]]), "heel_strike_t_s": float(t[after[0]])}
     lead = min(found, key=lambda s: found[s]["onset_t_s"])
     return {"leading": found[lead], "trailing": found["R" if lead == "L" else "L"]}
 
@@ -392,11 +429,17 @@ def duration_rows(real: np.ndarray, synth: dict, subjects: str) -> pd.DataFrame:
 
 def kiel_rows(real: dict, timing: pd.DataFrame, subjects: str) -> pd.DataFrame:
     """Rows (:data:`TABLE_COLUMNS`) placing the one Kiel crossing (:func:`kiel_swings`) in the synthetic
-    population (:func:`synthetic_timing`): per role ``swing_duration_s``, and (role ``trailing``)
-    ``trail_lead_duration_ratio`` and ``pelvis_speed_trail_over_lead`` (the pelvis' mean forward speed during
-    the trailing swing over that during the lead swing); each holds when the real value is within
+    population (:func:`synthetic_timing`): per role ``swing_duration_s`` (the target segment) and
+    ``airborne_s`` (toe-off to heel strike; synthetic: to the flat landing), and (role ``trailing``)
+    ``double_support_s`` (lead heel strike to trailing toe-off), ``trail_lead_duration_ratio`` and
+    ``pelvis_speed_trail_over_lead`` (the pelvis' mean forward speed during the trailing swing over that during
+    the lead swing); each holds when the real value is within
     :data:`SINGLE_TRIAL_TOL_SD` synthetic SDs of the synthetic mean (``value``: that distance in SDs)."""
     pairs = [(role, "swing_duration_s", real[role]["duration_s"], timing[f"{role}_duration_s"]) for role in ROLES]
+    pairs += [(role, "airborne_s", real[role]["heel_strike_t_s"] - real[role]["toe_off_t_s"],
+               timing[f"{role}_airborne_s"]) for role in ROLES]
+    pairs.append(("trailing", "double_support_s",
+                  real["trailing"]["toe_off_t_s"] - real["leading"]["heel_strike_t_s"], timing["double_support_s"]))
     pairs.append(("trailing", "trail_lead_duration_ratio",
                   real["trailing"]["duration_s"] / real["leading"]["duration_s"],
                   timing["trailing_duration_s"] / timing["leading_duration_s"]))

@@ -61,7 +61,8 @@ Model
   fields, ``crossing_travel_share_at_mid_swing``, ``ankle_peak_*``, ``lead_clearance_*``, are kept for it and
   for the drawn lead clearance target recorded in ``params``.)
 - Timing: swing time = swing share of the gait cycle x ankle travel / walking speed (the trailing swing's
-  times a drawn factor 1 +- ``trail_swing_duration_cv``); the walking speed
+  times a drawn factor 1 +- ``trail_swing_duration_cv``; trailing swing 0.69 s against the Kiel crossing's
+  0.645 s, lead 0.89 s against the Awinda crossing swings' 0.88 s and Kiel's 0.83 s); the walking speed
   falls with obstacle height as tabled (Sci Rep 2022), scaled between subjects by dynamic similarity
   (Froude: speed ~ sqrt(g * leg length); Hof 1996), with trial-to-trial variability ``speed_cv``. Higher and
   longer obstacles give longer swings; a closer trailing foot a shorter trailing swing (shorter travel).
@@ -107,12 +108,23 @@ Published values and what each is used for
   (``results/tables/realism.csv``). Huang et al. also report that the swing lengthens with height.
 - Awinda laps (awinda-obstacle-laps, github.com/ehsansharafianm/imu-obstacle-crossing-analysis @ 8c106b3,
   ``Data/Awinda IMUs/Test 4``: one subject, 11 crossing swings found by
-  ``obstacle_phase.sim.real.detect_awinda_crossings``, roles from the leg order; nothing held out): swing
-  (thigh minimum to knee minimum) 0.86 s, SD 0.068 (CV 7.9 %), leading, n = 5; 0.90 s, SD 0.141 (CV 15.7
-  %), trailing, n = 6. The model's lead swing matches (0.88 s, CV 7.7 %); its trailing swing varies by
-  ``trail_swing_duration_cv`` beyond speed and travel (CV 13.2 %, from 7.2 %) but stays shorter (0.70 s):
-  lengthening it lands the trailing foot later with the pelvis further ahead and broke the calibrated
-  trailing shape (docs/realism.md). Measured: the ``swing`` rows of ``results/tables/realism.csv``.
+  ``obstacle_phase.sim.real.detect_awinda_crossings``; nothing held out): one leg steps high per obstacle
+  there, the other leg's next swing is a level one (thigh peak 34 deg, knee 63 deg, 0.61 s, as the level
+  swings: ``obstacle_phase.sim.realism.awinda_swings``), so the laps hold no trailing crossing swing; the 11
+  crossing swings (thigh minimum to knee minimum, both legs) last 0.882 s, SD 0.111 (CV 12.6 %): the model's
+  lead swing matches the mean (0.886 s) but varies less (CV 7.1 %: a lead duration factor of CV 0.06-0.10
+  broke the lead shape rows, docs/realism.md). ``trail_swing_duration_cv`` (0.09) was calibrated on the
+  right leg's 6 of them (CV 15.7 %), then taken for trailing swings; no real trailing population with a
+  between-trial spread exists here (Kiel: one crossing), and the model's trailing CV (14.7 %) is 1.17 x the
+  crossing swings' 12.6 %.
+- Kiel recording (kiel2021-obstacle-bids, sub-pp003 obstacleHigh, the one two-limb crossing with absolute
+  timing: ``obstacle_phase.sim.realism.kiel_swings``): trailing swing 0.645 s (model 0.692 +- 0.102), lead
+  0.831 s (0.886 +- 0.063), ratio 0.78 (0.78); feet airborne 0.585 / 0.665 s (0.698 / 0.714); lead heel
+  strike to trailing toe-off 0.195 s (model 0.130 +- 0.022: shorter); the pelvis does not slow while the
+  trailing leg crosses (its speed 1.04 x that in the lead swing; model 0.975 x, its trial stops one step
+  later). The model's timing is unchanged by them: its trailing swing is a plausible draw of this subject's
+  (0.46 SD); the 0.90 s the Awinda "trailing" swings gave was a lead-type swing's. Measured: the ``swing``
+  rows of ``results/tables/realism.csv``.
 - Moosabhoy & Gard 2006: level-walking minimum toe clearance 1.9 cm (``level_min_toe_clearance_mm``, the
   approach and closing steps).
 - Perry & Burnfield 2010 (Gait Analysis, 2nd ed.): swing 40 % and each double support 10 % of the cycle
@@ -164,7 +176,11 @@ IMU on that ankle) enters the obstacle's side-view rectangle in 36 and peaks 255
 sharp minimum in the short heel rise). The real swing starts at the hip minimum in pre-swing; the synthetic
 trailing thigh's minimum is at toe-off, so the synthetic segment holds the template's pre-swing part in the
 air. Keeping the pelvis within a few centimetres needs a shorter crossing step than the published placement
-for most trials (lead heel lands about 15 cm past the obstacle, 28 cm published).
+for most trials (lead heel lands about 15 cm past the obstacle, 28 cm published). The trailing knee at
+toe-off is 22.6 deg (SD 6.3, min 1: the leg stretched; Kiel 40 deg marker angle, Xu force plates 46 deg):
+at that toe-off the Kiel pelvis is 0.59 leg lengths ahead of the trailing ankle (model 0.55) but 82 mm
+below its highest (model 32 mm below standing), and a longer double support (Kiel's 0.195 s) with this
+pelvis stretches it further (``trail_double_support_share_of_cycle`` 0.10: knee 5.8 deg, docs/realism.md).
 """
 
 from __future__ import annotations
