@@ -22,7 +22,18 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
-from obstacle_phase.phase.simd_row import LANES, LP_H, LP_HI, LP_LO, LP_ROWS, LP_SLOPE, LP_UNION, simd_row
+from obstacle_phase.phase.simd_row import (
+    LANES,
+    LP_H,
+    LP_HI,
+    LP_LO,
+    LP_ROWS,
+    LP_SLOPE,
+    LP_SY,
+    LP_TY,
+    simd_fill_segments,
+    simd_rows,
+)
 
 #: normalisation codes shared with :mod:`obstacle_phase.phase.search`
 NORM_PATH, NORM_SUM, NORM_NONE = 0, 1, 2
@@ -491,6 +502,7 @@ def banded_open_end_simd(cs, rs, l1, s_y, t_y, n_matched, n_lanes, band, end_lo,
     sq = cost_mode == COST_SQUARED
     shift = 0.5 if segment else 0.0
     inf = np.inf
+    j_top = 0
     for q in range(LANES):
         res[q, RES_COST] = inf
         res[q, RES_END] = -1.0
@@ -502,14 +514,19 @@ def banded_open_end_simd(cs, rs, l1, s_y, t_y, n_matched, n_lanes, band, end_lo,
             lanep[LP_H, q] = h
             lanep[LP_LO, q] = 0.0
             lanep[LP_HI, q] = hi0
-            _fill_segments_simd(rs, s_y[q], t_y[q], j_max, segment, seg, q)
+            lanep[LP_SY, q] = s_y[q]
+            lanep[LP_TY, q] = t_y[q]
+            j_top = max(j_top, j_max)
         else:
             lanep[LP_SLOPE, q] = 0.0
             lanep[LP_H, q] = 0.0
             lanep[LP_LO, q] = inf  # off
             lanep[LP_HI, q] = -inf
-    lanep[LP_UNION, 0] = 0.0  # the union of the row before row 0: empty
-    lanep[LP_UNION, 1] = -1.0
+            lanep[LP_SY, q] = 1.0
+            lanep[LP_TY, q] = 0.0
+    # every lane's segment bounds up to the last column any lane reaches (a lane's own fill_segments stops at
+    # its own last column: the columns beyond are outside its bands, so never read unmasked)
+    simd_fill_segments(rs, lanep, seg, j_top, segment)
     bounded = abandon_at < inf and warp_penalty >= 0.0
     e_max = min(end_hi, m_cols - 1)
     if norm == NORM_PATH:
@@ -518,12 +535,8 @@ def banded_open_end_simd(cs, rs, l1, s_y, t_y, n_matched, n_lanes, band, end_lo,
         denom = float(n_rows + e_max + 1)
     else:
         denom = 1.0
-    for i in range(n_rows):
-        row_min = simd_row(rows, plen, seg, lanep, i, l1, n_rows, m_cols, cs[i], shift, warp_penalty, sq)
-        if np.isnan(row_min):  # every lane off
-            return NO_MATCH
-        if bounded and row_min / denom >= abandon_at:
-            return NO_MATCH
+    if simd_rows(cs, rows, plen, seg, lanep, l1, m_cols, shift, warp_penalty, sq, bounded, denom, abandon_at):
+        return NO_MATCH  # every lane off, or abandoned
     p = (n_rows - 1) & 1
     first = NO_MATCH
     for q in range(n_lanes):
