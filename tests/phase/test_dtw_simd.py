@@ -29,15 +29,19 @@ def _one(cs, rs, l1, s_y, t_y, nm, band, end_lo, end_hi, abandon_at=np.inf):
 def _case(seed):
     rng = np.random.default_rng(700 + seed)
     l1, n, m = int(rng.integers(0, 12)), int(rng.integers(4, 60)), int(rng.integers(8, 110))
+    if seed % 2:  # a short reference: the union of the bands spans it
+        m = int(rng.integers(8, 16))
     cs = np.cumsum(rng.normal(0.5, 1, l1 + n))
     rs = np.cumsum(rng.normal(0.5, 1, l1 + m))
     s_y, t_y = rng.uniform(0.8, 1.25, LANES), rng.uniform(-3, 3, LANES)
     if seed % 3 == 0:  # the compass search's case: one window for every lane
         nm = np.full(LANES, rng.uniform(1, m))
     elif seed % 3 == 1:  # the start points': windows a few samples apart
-        nm = np.clip(rng.uniform(1, m) + np.array([0.0, -4.0, 4.0, 10.0][:LANES]), 1, m)
+        nm = np.clip(rng.uniform(1, m) + np.array([0.0, -4.0, 4.0, 10.0, 0.0, 1.0, -1.0, 2.0][:LANES]), 1, m)
     else:  # anywhere
         nm = rng.uniform(1, m, LANES)
+    if seed % 4 == 3:  # bands that reach the reference's last column (the end of a swing)
+        nm[: LANES // 2] = m
     band = (rng.uniform(1, 3), rng.uniform(0, 0.1), rng.uniform(0, 2))
     end_lo = l1 + int(rng.integers(0, 3))
     end_hi = int(rng.integers(end_lo, l1 + m))
@@ -46,22 +50,26 @@ def _case(seed):
 
 @pytest.mark.parametrize("mode", [COST_ABS, COST_SEGMENT, COST_SQUARED])
 @pytest.mark.parametrize("norm", [NORM_PATH, NORM_SUM, NORM_NONE])
-@pytest.mark.parametrize("seed", range(12))
+@pytest.mark.parametrize("seed", range(16))
 def test_every_lane_is_bit_for_bit_its_own_one_lane_pass(mode, norm, seed):
     # each lane has its own transform AND its own window (so its own band); the kernel walks the union of the
     # bands, so a lane's cells outside its band must be exactly its sentinels for this to hold
     _rng, l1, cs, rs, s_y, t_y, nm, (bmin, bfrac, pen), end_lo, end_hi = _case(seed)
     band = Band(bmin, bfrac, pen, mode, norm)
     work = make_simd_work(rs.size)
-    for n_lanes in range(1, LANES + 1):
-        first = banded_open_end_simd(cs, rs, l1, s_y, t_y, nm, n_lanes, band, end_lo, end_hi, np.inf, work)
-        for q in range(LANES):
-            got = tuple(work.res[q])
-            if q < n_lanes:
-                assert got == _one(cs, rs, l1, s_y[q], t_y[q], nm[q], band, end_lo, end_hi), (n_lanes, q)
-            else:  # lanes left off: no match
-                assert got == (np.inf, -1.0, np.inf, 0.0)
-        assert tuple(first) == _one(cs, rs, l1, s_y[0], t_y[0], nm[0], band, end_lo, end_hi)
+    last = rs.size - 1
+    # the search's end window, and single ends (the last column: where the bands of a swing's end meet the
+    # buffers' end) so that a wrong cell anywhere in the last row shows
+    for lo_e, hi_e in ((end_lo, end_hi), (last, last), (end_hi, end_hi)):
+        for n_lanes in range(1, LANES + 1):
+            first = banded_open_end_simd(cs, rs, l1, s_y, t_y, nm, n_lanes, band, lo_e, hi_e, np.inf, work)
+            for q in range(LANES):
+                got = tuple(work.res[q])
+                if q < n_lanes:
+                    assert got == _one(cs, rs, l1, s_y[q], t_y[q], nm[q], band, lo_e, hi_e), (n_lanes, q)
+                else:  # lanes left off: no match
+                    assert got == (np.inf, -1.0, np.inf, 0.0)
+            assert tuple(first) == _one(cs, rs, l1, s_y[0], t_y[0], nm[0], band, lo_e, hi_e)
 
 
 @pytest.mark.parametrize("mode", [COST_ABS, COST_SEGMENT, COST_SQUARED])
@@ -97,6 +105,11 @@ def test_the_row_kernel_is_vector_code():
     band = Band(2.0, 0.05, 1.0, COST_SEGMENT, NORM_PATH)
     banded_open_end_simd(cs, rs, 10, np.ones(LANES), np.zeros(LANES), np.full(LANES, 30.0), LANES, band, 10, 79,
                          np.inf, work)
-    ir = banded_open_end_simd.inspect_llvm(banded_open_end_simd.signatures[0])
-    vec = f"<{LANES} x double>"
-    assert f"fcmp ole {vec}" in ir and f"fadd {vec}" in ir and f"select <{LANES} x i1>" in ir
+    # this call's signature: n_lanes a run-time int64 (numba also compiles the search's calls with a literal lane
+    # count, where LLVM drops the unused width)
+    sig = next(s for s in banded_open_end_simd.signatures if str(s[6]) == "int64")
+    ir = banded_open_end_simd.inspect_llvm(sig)
+    for width in (4, LANES):  # the narrow form (passes of up to 4 lanes) and the full one
+        vec = f"<{width} x double>"
+        assert f"fadd {vec}" in ir and f"select <{width} x i1>" in ir
+        assert any(f"fcmp {pred} {vec}" in ir for pred in ("ole", "oge", "olt", "ogt"))

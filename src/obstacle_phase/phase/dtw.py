@@ -23,6 +23,7 @@ import numba as nb
 import numpy as np
 
 from obstacle_phase.phase.simd_row import (
+    COL_PAD,
     LANES,
     LP_H,
     LP_HI,
@@ -31,8 +32,10 @@ from obstacle_phase.phase.simd_row import (
     LP_SLOPE,
     LP_SY,
     LP_TY,
-    simd_fill_segments,
-    simd_rows,
+    simd_fill_segments4,
+    simd_fill_segments8,
+    simd_rows4,
+    simd_rows8,
 )
 
 #: normalisation codes shared with :mod:`obstacle_phase.phase.search`
@@ -402,13 +405,13 @@ def make_work_nb(n_lanes, m_cols):
 # ----------------------------------------------------------------------------- lane-parallel (SIMD) kernel
 class SimdWork(NamedTuple):
     """Buffers of :func:`banded_open_end_simd` for M = len(RS') columns, the lane index innermost: one cell of
-    every lane is one vector. Column j lives at index j + 1 (index 0 is the column left of 0, a sentinel)."""
+    every lane is one vector. Column j lives at index j + 1 (index 0 is the column left of 0, a sentinel; COL_PAD - 1 spare columns at the end)."""
 
-    #: (2, M + 1, LANES) accumulated costs by row parity
+    #: (2, M + COL_PAD, LANES) accumulated costs by row parity
     rows: np.ndarray
-    #: (2, M + 1, LANES) int64 path lengths
+    #: (2, M + COL_PAD, LANES) int64 path lengths
     plen: np.ndarray
-    #: (2, M + 1, LANES) the transformed reference's segment bounds (0: min, 1: max) per lane
+    #: (2, M + COL_PAD, LANES) the transformed reference's segment bounds (0: min, 1: max) per lane
     seg: np.ndarray
     #: (LP_ROWS, LANES) per-lane band state (:mod:`obstacle_phase.phase.simd_row`)
     lanep: np.ndarray
@@ -419,15 +422,15 @@ class SimdWork(NamedTuple):
 def make_simd_work(m_cols: int) -> SimdWork:
     """Buffers for :func:`banded_open_end_simd` over ``m_cols`` RS' columns (zeroed: the lanes a pass leaves off
     compute on finite values, then masked)."""
-    return SimdWork(np.zeros((2, m_cols + 1, LANES)), np.zeros((2, m_cols + 1, LANES), dtype=np.int64),
-                    np.zeros((2, m_cols + 1, LANES)), np.zeros((LP_ROWS, LANES)), np.zeros((LANES, 4)))
+    return SimdWork(np.zeros((2, m_cols + COL_PAD, LANES)), np.zeros((2, m_cols + COL_PAD, LANES), dtype=np.int64),
+                    np.zeros((2, m_cols + COL_PAD, LANES)), np.zeros((LP_ROWS, LANES)), np.zeros((LANES, 4)))
 
 
 @nb.njit(cache=True, nogil=True)
 def make_simd_work_nb(m_cols):
     """:func:`make_simd_work` inside compiled code."""
-    return SimdWork(np.zeros((2, m_cols + 1, LANES)), np.zeros((2, m_cols + 1, LANES), dtype=np.int64),
-                    np.zeros((2, m_cols + 1, LANES)), np.zeros((LP_ROWS, LANES)), np.zeros((LANES, 4)))
+    return SimdWork(np.zeros((2, m_cols + COL_PAD, LANES)), np.zeros((2, m_cols + COL_PAD, LANES), dtype=np.int64),
+                    np.zeros((2, m_cols + COL_PAD, LANES)), np.zeros((LP_ROWS, LANES)), np.zeros((LANES, 4)))
 
 
 @nb.njit(cache=True, nogil=True)
@@ -487,7 +490,7 @@ def banded_open_end_simd(cs, rs, l1, s_y, t_y, n_matched, n_lanes, band, end_lo,
 
     Every lane walks the union of the live lanes' bands; a cell outside a lane's own band is its sentinel (+inf,
     path length 0: what its one-lane pass reads outside its band), so each lane's arithmetic is its one-lane
-    pass's, and one vector operation does it for every lane (:func:`obstacle_phase.phase.simd_row.simd_row`,
+    pass's, and one vector operation does it for every lane (:mod:`obstacle_phase.phase.simd_row`,
     which also moves the bands row by row). Lanes ``n_lanes .. LANES - 1`` are off (results NO_MATCH).
     ``abandon_at``: as :func:`banded_open_end_lanes` (every lane NO_MATCH once no lane can fall below it).
     ``work``: :class:`SimdWork`; ``work.res[q]`` receives lane q's result. Returns lane 0's :class:`PassResult`.
@@ -526,7 +529,10 @@ def banded_open_end_simd(cs, rs, l1, s_y, t_y, n_matched, n_lanes, band, end_lo,
             lanep[LP_TY, q] = 0.0
     # every lane's segment bounds up to the last column any lane reaches (a lane's own fill_segments stops at
     # its own last column: the columns beyond are outside its bands, so never read unmasked)
-    simd_fill_segments(rs, lanep, seg, j_top, segment)
+    if n_lanes <= 4:  # 256-bit vectors (a 512-bit one costs ~1.3x here)
+        simd_fill_segments4(rs, lanep, seg, j_top, segment)
+    else:
+        simd_fill_segments8(rs, lanep, seg, j_top, segment)
     bounded = abandon_at < inf and warp_penalty >= 0.0
     e_max = min(end_hi, m_cols - 1)
     if norm == NORM_PATH:
@@ -535,7 +541,11 @@ def banded_open_end_simd(cs, rs, l1, s_y, t_y, n_matched, n_lanes, band, end_lo,
         denom = float(n_rows + e_max + 1)
     else:
         denom = 1.0
-    if simd_rows(cs, rows, plen, seg, lanep, l1, m_cols, shift, warp_penalty, sq, bounded, denom, abandon_at):
+    if n_lanes <= 4:
+        cut = simd_rows4(cs, rows, plen, seg, lanep, l1, m_cols, shift, warp_penalty, sq, bounded, denom, abandon_at)
+    else:
+        cut = simd_rows8(cs, rows, plen, seg, lanep, l1, m_cols, shift, warp_penalty, sq, bounded, denom, abandon_at)
+    if cut:
         return NO_MATCH  # every lane off, or abandoned
     p = (n_rows - 1) & 1
     first = NO_MATCH

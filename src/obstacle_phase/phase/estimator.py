@@ -87,6 +87,7 @@ import numpy as np
 from obstacle_phase.errors import DataError
 from obstacle_phase.phase.config import PhaseConfig
 from obstacle_phase.phase.dtw import (
+    COL_PAD,
     COST_ABS,
     COST_SEGMENT,
     COST_SQUARED,
@@ -319,15 +320,15 @@ def swing_core(a, plen, t, v, drop, mode):
     scratch = a[o:o + 5 * SCRATCH_ROWS].reshape(SCRATCH_ROWS, 5)
     # the lane-parallel kernel's buffers (dtw.SimdWork); ``plen`` holds both kernels' path lengths
     o = int(a[_O_SROWS])
-    srows = a[o:o + 2 * (cols + 1) * LANES].reshape(2, cols + 1, LANES)
+    srows = a[o:o + 2 * (cols + COL_PAD) * LANES].reshape(2, cols + COL_PAD, LANES)
     o = int(a[_O_SSEG])
-    sseg = a[o:o + 2 * (cols + 1) * LANES].reshape(2, cols + 1, LANES)
+    sseg = a[o:o + 2 * (cols + COL_PAD) * LANES].reshape(2, cols + COL_PAD, LANES)
     o = int(a[_O_SLANEP])
     slanep = a[o:o + LP_ROWS * LANES].reshape(LP_ROWS, LANES)
     o = int(a[_O_SRES])
     sres = a[o:o + 4 * LANES].reshape(LANES, 4)
     plen1 = plen[:8 * cols].reshape(2, 4, cols)
-    splen = plen[8 * cols:8 * cols + 2 * (cols + 1) * LANES].reshape(2, cols + 1, LANES)
+    splen = plen[8 * cols:8 * cols + 2 * (cols + COL_PAD) * LANES].reshape(2, cols + COL_PAD, LANES)
     o = int(a[_O_OUT])
     out = a[o:o + OUT_LEN]
     o = int(a[_O_SPEC])
@@ -490,8 +491,8 @@ class PhaseEstimator:
         # estimator (never per update)
         sizes = [("t", cap), ("v", cap), ("cs", l1 + n), ("rs", 2 * cols), ("rows", 8 * cols), ("seg", 8 * cols),
                  ("res", 16), ("scratch", 5 * SCRATCH_ROWS), ("out", OUT_LEN), ("spec", spec.size), ("knee", mk),
-                 ("result", len(_RESULT_FIELDS)), ("srows", 2 * (cols + 1) * LANES), ("sseg", 2 * (cols + 1) * LANES),
-                 ("slanep", LP_ROWS * LANES), ("sres", 4 * LANES)]
+                 ("result", len(_RESULT_FIELDS)), ("srows", 2 * (cols + COL_PAD) * LANES),
+                 ("sseg", 2 * (cols + COL_PAD) * LANES), ("slanep", LP_ROWS * LANES), ("sres", 4 * LANES)]
         offsets = {}
         pos = _HEADER
         for name, size in sizes:
@@ -499,7 +500,7 @@ class PhaseEstimator:
             pos += size
         a = self._arena = np.zeros(pos)
         # the kernels' path lengths (int64): the 4-lane kernel's (2, 4, cols), then the lane-parallel one's
-        self._plen = np.zeros(8 * cols + 2 * (cols + 1) * LANES, dtype=np.int64)
+        self._plen = np.zeros(8 * cols + 2 * (cols + COL_PAD) * LANES, dtype=np.int64)
         (a[_O_T], a[_O_V], a[_O_CS], a[_O_RS], a[_O_ROWS], a[_O_SEG], a[_O_RES], a[_O_SCRATCH], a[_O_OUT], a[_O_SPEC],
          a[_O_KNEE], a[_O_RESULT], a[_O_SROWS], a[_O_SSEG], a[_O_SLANEP], a[_O_SRES]) = (offsets[name]
                                                                                     for name, _ in sizes)
