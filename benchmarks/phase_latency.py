@@ -464,7 +464,8 @@ def twin_search_functions(one_pass):
         py = fn.py_func
         return types.FunctionType(py.__code__, env, py.__name__, py.__defaults__, py.__closure__)
 
-    for name in ("_one_pass", "_eval_tied", "_tie_continue", "_ties_lockstep", "_ty", "_clip"):
+    for name in ("_one_pass", "_eval_tied", "_tie_continue", "_ties_lockstep", "_compass_lanes", "_first_passes", "_ty",
+                 "_clip"):
         env[name] = rebind(getattr(search, name))
     return rebind(search.heuristic_search), rebind(search.grid_search)
 

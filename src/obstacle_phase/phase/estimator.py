@@ -317,7 +317,7 @@ def swing_core(a, plen, t, v, drop, mode):
     o = int(a[_O_RES])
     res = a[o:o + 16].reshape(4, 4)
     o = int(a[_O_SCRATCH])
-    scratch = a[o:o + 5 * SCRATCH_ROWS].reshape(SCRATCH_ROWS, 5)
+    scratch = a[o:o + SCRATCH_ROWS * LANES].reshape(SCRATCH_ROWS, LANES)
     # the lane-parallel kernel's buffers (dtw.SimdWork); ``plen`` holds both kernels' path lengths
     o = int(a[_O_SROWS])
     srows = a[o:o + 2 * (cols + COL_PAD) * LANES].reshape(2, cols + COL_PAD, LANES)
@@ -490,7 +490,7 @@ class PhaseEstimator:
         # the arena (see swing_core): the constants, the swing's state, then every buffer, allocated once per
         # estimator (never per update)
         sizes = [("t", cap), ("v", cap), ("cs", l1 + n), ("rs", 2 * cols), ("rows", 8 * cols), ("seg", 8 * cols),
-                 ("res", 16), ("scratch", 5 * SCRATCH_ROWS), ("out", OUT_LEN), ("spec", spec.size), ("knee", mk),
+                 ("res", 16), ("scratch", SCRATCH_ROWS * LANES), ("out", OUT_LEN), ("spec", spec.size), ("knee", mk),
                  ("result", len(_RESULT_FIELDS)), ("srows", 2 * (cols + COL_PAD) * LANES),
                  ("sseg", 2 * (cols + COL_PAD) * LANES), ("slanep", LP_ROWS * LANES), ("sres", 4 * LANES)]
         offsets = {}
@@ -522,7 +522,7 @@ class PhaseEstimator:
         self._work = Work(view("rows", 8 * cols, (2, 4, cols)), self._plen[:8 * cols].reshape(2, 4, cols),
                           view("seg", 8 * cols, (2, 4, cols)), view("res", 16, (4, 4)))
         self._out = view("out", OUT_LEN)
-        self._scratch = view("scratch", 5 * SCRATCH_ROWS, (SCRATCH_ROWS, 5))
+        self._scratch = view("scratch", SCRATCH_ROWS * LANES, (SCRATCH_ROWS, LANES))
         self._result = view("result", len(_RESULT_FIELDS))
         self._buf = SwingBuffer(cap)
         self._buf.t = view("t", cap)  # the swing buffer's samples live in the arena too

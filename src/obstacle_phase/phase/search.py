@@ -30,6 +30,7 @@ import numba as nb
 import numpy as np
 
 from obstacle_phase.phase.dtw import (
+    LANES,
     RES_COST,
     RES_END,
     RES_FRAC,
@@ -71,19 +72,21 @@ class Match(NamedTuple):
 OUT_LEN = len(Match._fields)
 
 
-#: rows of :func:`make_scratch`'s array
-SCRATCH_ROWS = 21
+# rows of :func:`make_scratch`'s (SCRATCH_ROWS, LANES) array
+_S_RES = 0  # 0 .. LANES - 1: the lanes' first passes' results (``Work.res`` columns)
+_S_LSY, _S_LTY, _S_LDTY, _S_LDIR, _S_LNM = 8, 9, 10, 11, 12  # the lanes' s_y, t_y, t_y offset, direction, window
+_S_TIED = 13  # a tied evaluation's result: cost, end, fraction, window, raw (:func:`_eval_tied`)
+_S_ONE_SY, _S_ONE_TY = 14, 15  # the one-lane transform (column 0)
+_S_SY, _S_TY, _S_NM = 16, 17, 18  # a tie sweep's lanes (:func:`_ties_lockstep`)
+_S_TIE = 19  # 19 .. 19 + LANES - 1: the lanes' tie chains (as _S_TIED)
+_S_PASSES, _S_RUNNING, _S_SLOT = 27, 28, 29  # per lane: tie passes, chain still running; sweep slot -> lane
+SCRATCH_ROWS = 30
 
 
 def make_scratch() -> np.ndarray:
-    """The searches' small work arrays (a tied evaluation's result, the one-lane and the compass lanes'
-    transforms and results) in one preallocated (SCRATCH_ROWS, 5) array, so that an update allocates nothing
-    (eight small allocations cost ~1.2 us per update, measured: docs/estimator.md). Rows: the compass lanes'
-    results (0-3, as ``Work.res``), their s_y, t_y, t_y offsets and directions (4-7, directions as floats), a
-    tied evaluation's result (8), the one-lane transform s_y, t_y (9, 10; column 0), the lane-parallel
-    kernel's s_y, t_y and windows (11-13), the lanes' tie chains (14-17: cost, end, fraction, window, raw, as
-    :func:`_eval_tied`'s result), their pass counts (18), which lanes' chains still run (19) and the slot of a sweep -> lane (20)."""
-    return np.zeros((SCRATCH_ROWS, 5))
+    """The searches' small work arrays in one preallocated (SCRATCH_ROWS, LANES) array (rows ``_S_*``), so that
+    an update allocates nothing (eight small allocations cost ~1.2 us per update, measured: docs/estimator.md)."""
+    return np.zeros((SCRATCH_ROWS, LANES))
 
 
 class SearchSpec(NamedTuple):
@@ -153,8 +156,8 @@ def grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, rows, p
     ty_range = sp.ty_range_deg
     band = sp.band
     work = Work(rows, plen, seg, res)
-    one_sy = scratch[9]
-    one_ty = scratch[10]
+    one_sy = scratch[_S_ONE_SY]
+    one_ty = scratch[_S_ONE_TY]
     n_sy = int(np.floor((sy_max - sy_min) / sy_step + 1e-9)) + 1
     n_nm = int(np.floor((m - 1.0) / nm_step + 1e-9)) + 1
     best = np.inf
@@ -237,15 +240,15 @@ def _ties_lockstep(cs, rs, l1, m, n, lane_sy, lane_ty, nm0, first, sp, end_lo, e
     """:func:`_tie_continue` for ``n`` lanes at once: lane q's chain starts from its first pass ``first[q]``
     (``Work.res`` columns) at ``(lane_sy[q], lane_ty[q], nm0[q])``; every tie iteration of every lane whose chain
     still runs is one lane of one :func:`banded_open_end_simd` sweep. Writes lane q's :func:`_eval_tied` result
-    into ``scratch[14 + q]`` and its number of tie passes into ``scratch[18, q]`` (each exactly what
+    into ``scratch[_S_TIE + q]`` and its number of tie passes into ``scratch[_S_PASSES, q]`` (each exactly what
     :func:`_tie_continue` gives for that lane alone); returns the number of sweeps."""
-    st = scratch[14:18]
-    passes = scratch[18]
-    running = scratch[19]
-    s_sy = scratch[11]
-    s_ty = scratch[12]
-    s_nm = scratch[13]
-    slot = scratch[20]  # sweep slot -> lane
+    st = scratch[_S_TIE:_S_TIE + LANES]
+    passes = scratch[_S_PASSES]
+    running = scratch[_S_RUNNING]
+    s_sy = scratch[_S_SY]
+    s_ty = scratch[_S_TY]
+    s_nm = scratch[_S_NM]
+    slot = scratch[_S_SLOT]
     for q in range(n):
         st[q, 0] = first[q, RES_COST]
         st[q, 1] = first[q, RES_END]
@@ -295,6 +298,50 @@ def _ties_lockstep(cs, rs, l1, m, n, lane_sy, lane_ty, nm0, first, sp, end_lo, e
 
 
 @nb.njit(cache=True, nogil=True)
+def _compass_lanes(sy, dty, ssy, sty, n_dirs, last_dir, back, sy_min, sy_max, ty_range, rs_start, cs_start, scratch,
+                   first):
+    """The candidates of one compass round from (sy, dty) at steps (ssy, sty), in the order the round takes them,
+    into the lanes ``first, first + 1, ...`` of ``scratch`` (rows _S_LSY, _S_LTY, _S_LDTY, _S_LDIR); returns
+    their number."""
+    n = 0
+    for r in range(n_dirs):
+        # the last successful direction first; once one direction improves, take it (opportunistic)
+        d = (last_dir + r) % n_dirs
+        if d == back:
+            # the point just left, at the same step, was worse than where the move landed: going back is not
+            # evaluated again (one tied evaluation saved per move)
+            continue
+        tsy, tty = sy, dty
+        if d == 0:
+            tsy = _clip(sy + ssy, sy_min, sy_max)
+        elif d == 1:
+            tsy = _clip(sy - ssy, sy_min, sy_max)
+        elif d == 2:
+            tty = _clip(dty + sty, -ty_range, ty_range)
+        else:
+            tty = _clip(dty - sty, -ty_range, ty_range)
+        if tsy == sy and tty == dty:
+            continue
+        scratch[_S_LSY, first + n] = tsy
+        scratch[_S_LDTY, first + n] = tty
+        scratch[_S_LTY, first + n] = _ty(rs_start, cs_start, tsy, tty)
+        scratch[_S_LDIR, first + n] = d
+        n += 1
+    return n
+
+
+@nb.njit(cache=True, nogil=True)
+def _first_passes(cs, rs, l1, n, band, end_lo, end_hi, swork, scratch):
+    """One lane-parallel sweep of the ``n`` lanes in scratch rows _S_LSY, _S_LTY, _S_LNM; their results into rows
+    _S_RES .. (the tie sweeps reuse the kernel's result rows)."""
+    banded_open_end_simd(cs, rs, l1, scratch[_S_LSY], scratch[_S_LTY], scratch[_S_LNM], n, band, end_lo, end_hi,
+                         np.inf, swork)
+    for q in range(n):
+        for c in range(4):
+            scratch[_S_RES + q, c] = swork.res[q, c]
+
+
+@nb.njit(cache=True, nogil=True)
 def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_points, sy_scan_points,
                      sy_scan_count, sy_scan_offset, sy_step, sy_min_step, end_lo, end_hi, spec, rows, plen, seg,
                      lane_out, srows, splen, sseg, slanep, sres, scratch, out):
@@ -327,9 +374,16 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
     work = Work(rows, plen, seg, lane_out)
     swork = SimdWork(srows, splen, sseg, slanep, sres)
     # the work arrays: rows of ``scratch`` (:func:`make_scratch`)
-    res = scratch[8]
-    one_sy = scratch[9]
-    one_ty = scratch[10]
+    res = scratch[_S_TIED]
+    one_sy = scratch[_S_ONE_SY]
+    one_ty = scratch[_S_ONE_TY]
+    lane_res = scratch[_S_RES:_S_RES + LANES, 0:4]
+    lane_sy = scratch[_S_LSY]
+    lane_ty = scratch[_S_LTY]
+    lane_dty = scratch[_S_LDTY]
+    lane_dir = scratch[_S_LDIR]  # compass directions 0-3, as floats
+    lane_nm = scratch[_S_LNM]
+    passes = scratch[_S_PASSES]
     evals = 0
     sy = _clip(sy0, sy_min, sy_max)
     nm = _clip(nm0, 1.0, float(m))
@@ -349,84 +403,103 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
     best_nm = nm
     # the first four (one transform, four windows): one lane-parallel sweep, their tie chains in lock-step,
     # then taken in order
-    s_sy = scratch[11]
-    s_ty = scratch[12]
-    s_nm = scratch[13]
     t_y0 = _ty(rs_start, cs_start, sy, dty)
     for k in range(4):
-        s_sy[k] = sy
-        s_ty[k] = t_y0
-    s_nm[0] = nm
-    s_nm[1] = _clip(nm - sx_probe, 1.0, float(m))
-    s_nm[2] = _clip(nm + sx_probe, 1.0, float(m))
+        lane_sy[k] = sy
+        lane_ty[k] = t_y0
+    lane_nm[0] = nm
+    lane_nm[1] = _clip(nm - sx_probe, 1.0, float(m))
+    lane_nm[2] = _clip(nm + sx_probe, 1.0, float(m))
     # a longer forward probe: the window cost is not convex in n' (a flat start, a plateau)
-    s_nm[3] = _clip(nm + 2.5 * sx_probe, 1.0, float(m))
-    banded_open_end_simd(cs, rs, l1, s_sy, s_ty, s_nm, 4, band, end_lo, end_hi, np.inf, swork)
-    lane_res = scratch[0:4, 0:4]
-    lane_nm = scratch[7]  # free until the compass (its directions)
-    for k in range(4):
-        lane_nm[k] = s_nm[k]
-        for c in range(4):
-            lane_res[k, c] = sres[k, c]
-    lane_sy0 = scratch[4]
-    lane_ty0 = scratch[5]
-    for k in range(4):
-        lane_sy0[k] = sy
-        lane_ty0[k] = t_y0
-    sweeps = 1 + _ties_lockstep(cs, rs, l1, m, 4, lane_sy0, lane_ty0, lane_nm, lane_res, sp, end_lo, end_hi, swork,
+    lane_nm[3] = _clip(nm + 2.5 * sx_probe, 1.0, float(m))
+    _first_passes(cs, rs, l1, 4, band, end_lo, end_hi, swork, scratch)
+    sweeps = 1 + _ties_lockstep(cs, rs, l1, m, 4, lane_sy, lane_ty, lane_nm, lane_res, sp, end_lo, end_hi, swork,
                                 scratch)
     computed = 4
     for k in range(4):
-        tie = scratch[14 + k]
-        evals += 1 + int(scratch[18, k])
-        computed += int(scratch[18, k])
+        tie = scratch[_S_TIE + k]
+        evals += 1 + int(passes[k])
+        computed += int(passes[k])
         if tie[0] < best_c:
             best_c, best_e, best_fr, best_nm, best_raw = tie[0], tie[1], tie[2], tie[3], tie[4]
             best_sy = sy
-    for k in range(4, n_starts):
-        tsy = sy
-        tnm = nm
-        if k >= 4 and k < 4 + n_scan:
-            # global scan of s_y: the tied cost has several local minima in s_y (amplitude against timing);
-            # ``sy_scan_count`` of the ``sy_scan_points`` grid values per call, rotating with the offset, so
-            # that every value is visited every few updates at a fraction of the cost
-            q = (sy_scan_offset + k - 4) % sy_scan_points
-            tsy = sy_min + (sy_max - sy_min) * q / (sy_scan_points - 1)
-            tnm = best_nm
-        elif k == n_starts - 1 and coarse_points > 1:
-            # coarse scan of the window over the whole reference (quadratic spacing: dense where the first
-            # updates of a swing are), untied, at the best s_y so far; the best is then tied below
-            tsy = best_sy
-            t_y = _ty(rs_start, cs_start, tsy, dty)
-            best_cc = np.inf
-            for q in range(coarse_points):
-                cand = 1.0 + (m - 1.0) * (q / (coarse_points - 1)) ** 2
-                # a pure arg-min: a candidate that provably cannot beat the best so far is cut short
-                # (exact: the scan picks what full passes would pick)
-                c = _one_pass(cs, rs, l1, tsy, t_y, cand, band, end_lo, end_hi, best_cc, work, one_sy,
-                              one_ty).cost
-                evals += 1
-                if c < best_cc:
-                    best_cc = c
-                    tnm = cand
-            computed += coarse_points
-            sweeps += coarse_points
-        e_k = _eval_tied(cs, rs, l1, m, cs_start, rs_start, tsy, tnm, dty, sp, end_lo, end_hi, work, one_sy,
-                         one_ty, res)
+    n_dirs = 4 if ty_search else 2
+    # one s_y scan start and no coarse scan (a typical update): the scan start shares the compass's window
+    # (both start from the best window so far), and unless it wins, the compass's first round starts from the
+    # best of the first four; so its lanes run in the scan start's sweeps, speculatively (``pre`` of them, kept
+    # only when the scan start does not win)
+    pre = 0
+    if n_scan == 1 and coarse_points <= 1:
+        q = sy_scan_offset % sy_scan_points
+        tsy = sy_min + (sy_max - sy_min) * q / (sy_scan_points - 1)
+        lane_sy[0] = tsy
+        lane_ty[0] = _ty(rs_start, cs_start, tsy, dty)
+        n_c = _compass_lanes(best_sy, dty, sy_step, ty_range / 2.0, n_dirs, 0, -1, sy_min, sy_max, ty_range,
+                             rs_start, cs_start, scratch, 1)
+        for k in range(1 + n_c):
+            lane_nm[k] = best_nm
+        _first_passes(cs, rs, l1, 1 + n_c, band, end_lo, end_hi, swork, scratch)
+        sweeps += 1 + _ties_lockstep(cs, rs, l1, m, 1 + n_c, lane_sy, lane_ty, lane_nm, lane_res, sp, end_lo,
+                                     end_hi, swork, scratch)
+        for k in range(1 + n_c):
+            computed += 1 + int(passes[k])
+        e_k = 1 + int(passes[0])  # the scan start, as the sequential search takes it
         evals += e_k
-        computed += e_k
-        sweeps += e_k
-        if res[0] < best_c:
-            best_c, best_e, best_fr, best_nm, best_raw = res[0], res[1], res[2], res[3], res[4]
+        tie = scratch[_S_TIE]
+        if tie[0] < best_c:  # the scan start wins: the compass starts from it (the speculative lanes are lost)
+            best_c, best_e, best_fr, best_nm, best_raw = tie[0], tie[1], tie[2], tie[3], tie[4]
             best_sy = tsy
+        else:  # the compass's first round, lanes 1 .. n_c moved to 0 .. n_c - 1
+            pre = n_c
+            for k in range(n_c):
+                for row in (_S_LSY, _S_LTY, _S_LDTY, _S_LDIR, _S_PASSES):
+                    scratch[row, k] = scratch[row, k + 1]
+                for c in range(5):
+                    scratch[_S_TIE + k, c] = scratch[_S_TIE + k + 1, c]
+    else:
+        for k in range(4, n_starts):
+            tsy = sy
+            tnm = nm
+            if k >= 4 and k < 4 + n_scan:
+                # global scan of s_y: the tied cost has several local minima in s_y (amplitude against timing);
+                # ``sy_scan_count`` of the ``sy_scan_points`` grid values per call, rotating with the offset, so
+                # that every value is visited every few updates at a fraction of the cost
+                q = (sy_scan_offset + k - 4) % sy_scan_points
+                tsy = sy_min + (sy_max - sy_min) * q / (sy_scan_points - 1)
+                tnm = best_nm
+            elif k == n_starts - 1 and coarse_points > 1:
+                # coarse scan of the window over the whole reference (quadratic spacing: dense where the first
+                # updates of a swing are), untied, at the best s_y so far; the best is then tied below
+                tsy = best_sy
+                t_y = _ty(rs_start, cs_start, tsy, dty)
+                best_cc = np.inf
+                for q in range(coarse_points):
+                    cand = 1.0 + (m - 1.0) * (q / (coarse_points - 1)) ** 2
+                    # a pure arg-min: a candidate that provably cannot beat the best so far is cut short
+                    # (exact: the scan picks what full passes would pick)
+                    c = _one_pass(cs, rs, l1, tsy, t_y, cand, band, end_lo, end_hi, best_cc, work, one_sy,
+                                  one_ty).cost
+                    evals += 1
+                    if c < best_cc:
+                        best_cc = c
+                        tnm = cand
+                computed += coarse_points
+                sweeps += coarse_points
+            e_k = _eval_tied(cs, rs, l1, m, cs_start, rs_start, tsy, tnm, dty, sp, end_lo, end_hi, work, one_sy,
+                             one_ty, res)
+            evals += e_k
+            computed += e_k
+            sweeps += e_k
+            if res[0] < best_c:
+                best_c, best_e, best_fr, best_nm, best_raw = res[0], res[1], res[2], res[3], res[4]
+                best_sy = tsy
     sy = best_sy
     nm = best_nm
     if n_scan > 0 and best_sy != _clip(sy0, sy_min, sy_max):
-        # the scan moved s_y: refine from half its spacing
+        # the scan moved s_y: refine from half its spacing (then no lane ran speculatively: pre = 0)
         sy_step = (sy_max - sy_min) / (sy_scan_points - 1) / 2.0
     ssy = sy_step
     sty = ty_range / 2.0
-    n_dirs = 4 if ty_search else 2
     last_dir = 0
     back = -1  # the direction that leads straight back to the point just left (-1: none)
     # the compass directions share the window n', so their first passes run together in one lane-parallel
@@ -435,60 +508,34 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
     # result is exactly that of the sequential search. ``evals`` counts what the sequential search would have
     # run (it bounds the loop), ``spent`` the passes the search computed before the lane-parallel kernel (the
     # directions' first passes fused, their tie passes lazily: ``evaluations``), ``computed`` every lane.
-    lane_sy = scratch[4]
-    lane_ty = scratch[5]
-    lane_dty = scratch[6]
-    lane_dir = scratch[7]  # directions 0-3, as floats
-    lane_res = scratch[0:4, 0:4]  # the lanes' results, copied out (the tie passes reuse lane 0's buffers)
     spent = 0
     compass_seq = evals  # passes before the compass (run one by one: they count as they are)
     while evals < max_evals:
         improved = False
-        n_lanes = 0
-        for r in range(n_dirs):
-            # the last successful direction first; once one direction improves, take it (opportunistic)
-            d = (last_dir + r) % n_dirs
-            if d == back:
-                # the point just left, at the same step, was worse than where the move landed: going back is
-                # not evaluated again (one tied evaluation saved per move)
-                continue
-            tsy, tty = sy, dty
-            if d == 0:
-                tsy = _clip(sy + ssy, sy_min, sy_max)
-            elif d == 1:
-                tsy = _clip(sy - ssy, sy_min, sy_max)
-            elif d == 2:
-                tty = _clip(dty + sty, -ty_range, ty_range)
-            else:
-                tty = _clip(dty - sty, -ty_range, ty_range)
-            if tsy == sy and tty == dty:
-                continue
-            lane_sy[n_lanes] = tsy
-            lane_dty[n_lanes] = tty
-            lane_ty[n_lanes] = _ty(rs_start, cs_start, tsy, tty)
-            lane_dir[n_lanes] = d
-            n_lanes += 1
-        if n_lanes > 0:
-            for q in range(n_lanes):
-                s_nm[q] = nm
-            banded_open_end_simd(cs, rs, l1, lane_sy, lane_ty, s_nm, n_lanes, band, end_lo, end_hi, np.inf, swork)
-            for q in range(n_lanes):
-                for c in range(4):
-                    lane_res[q, c] = sres[q, c]
-                s_nm[q] = nm
+        if pre > 0:  # the first round's lanes ran with the scan start's (same point, step and window)
+            n_lanes = pre
+            pre = 0
             spent += n_lanes
-            computed += n_lanes
-            sweeps += 1 + _ties_lockstep(cs, rs, l1, m, n_lanes, lane_sy, lane_ty, s_nm, lane_res, sp, end_lo,
-                                         end_hi, swork, scratch)
-            for q in range(n_lanes):
-                computed += int(scratch[18, q])
+        else:
+            n_lanes = _compass_lanes(sy, dty, ssy, sty, n_dirs, last_dir, back, sy_min, sy_max, ty_range, rs_start,
+                                     cs_start, scratch, 0)
+            if n_lanes > 0:
+                for q in range(n_lanes):
+                    lane_nm[q] = nm
+                _first_passes(cs, rs, l1, n_lanes, band, end_lo, end_hi, swork, scratch)
+                spent += n_lanes
+                computed += n_lanes
+                sweeps += 1 + _ties_lockstep(cs, rs, l1, m, n_lanes, lane_sy, lane_ty, lane_nm, lane_res, sp,
+                                             end_lo, end_hi, swork, scratch)
+                for q in range(n_lanes):
+                    computed += int(passes[q])
         for q in range(n_lanes):
             d = int(lane_dir[q])
             tsy = lane_sy[q]
             tty = lane_dty[q]
-            extra = int(scratch[18, q])
+            extra = int(passes[q])
             for c in range(5):
-                res[c] = scratch[14 + q, c]
+                res[c] = scratch[_S_TIE + q, c]
             evals += 1 + extra
             spent += extra
             if res[0] < best_c:
