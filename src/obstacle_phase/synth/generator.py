@@ -422,7 +422,7 @@ def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body) -> d
         for k, (leg_id, kind, land_x, travel, v, box, c, k_share, th_share, pelvis_at_land) in enumerate(steps):
             t_sw = cfg.swing_share_of_cycle * travel / 1000.0 / v
             factor = 1.0
-            if kind == "trail":  # calibrated on the Awinda laps' trailing swings (see the module docstring)
+            if kind == "trail":  # its CV: the Awinda crossing swings' (see the module docstring)
                 factor = float(np.clip(1.0 + cfg.trail_swing_duration_cv * trail_duration_z, 0.5, 1.5))
                 t_sw *= factor
             # the trailing foot leaves a full double support after the lead landing (the balanced lead
