@@ -85,5 +85,9 @@ awinda_thigh_peak_max_deg: 100.0
 awinda_knee_peak_min_deg: 70.0
 # swing bounds are searched this far either side of the thigh / knee peak, s
 awinda_window_s: 0.8
-# crossings whose thigh peaks are closer than this form one pass (its first leg leads), s
+# crossings whose thigh peaks are closer than this form one pass (numbered in the table's `pass` column), s
 awinda_pass_gap_s: 2.5
+# a crossing is trailing when the other leg's crossing thigh peak came at most this long before it (the next
+# step: on the Awinda laps the other leg's next thigh peak follows a crossing by 0.77-0.95 s, the one after by
+# 2.1-2.5 s); otherwise it leads, s
+awinda_trail_max_delay_s: 1.2

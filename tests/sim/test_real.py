@@ -169,6 +169,18 @@ def test_awinda_crossings_found_with_bounds_and_roles():
         assert c.stream_start_t_s == pytest.approx(c.end_t_s - 1.0, abs=0.06)
 
 
+def test_awinda_roles_one_high_step_per_obstacle_all_lead():
+    """The Awinda laps' pattern: at each obstacle one leg steps high and the other leg's next swing is level;
+    the second leg's high step at a later obstacle of the same pass (2 s on) leads its own obstacle."""
+    a = walk_angles([("left", 5), ("left", 7), ("right", 9), ("right", 11)])
+    found = R.detect_awinda_crossings(a, RealConfig())
+    assert [(c.leg, c.role, c.pass_index) for c in found] == [
+        ("left", "leading", 0), ("left", "leading", 0), ("right", "leading", 0), ("right", "leading", 0)]
+    # a shorter trailing delay than the step (0.5 s here) turns the fixture's trailing crossings into leads
+    short = R.detect_awinda_crossings(walk_angles(CROSSINGS), RealConfig(awinda_trail_max_delay_s=0.4))
+    assert {c.role for c in short} == {"leading"}
+
+
 def test_awinda_cases_stream_the_raw_samples_and_score_every_method():
     a = walk_angles(CROSSINGS, noise_deg=0.5, seed=3)
     cfg = RealConfig(methods=["estimator", "time_based"])

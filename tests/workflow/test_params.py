@@ -48,6 +48,7 @@ READERS = {
     "real.rates_hz=[25.0]": {"real_chunk", "real_phase"},
     "real.perturb_timing_sd=0.05": {"real_chunk"},
     "real.awinda_pass_gap_s=3.0": {"real_imu"},
+    "real.awinda_trail_max_delay_s=1.0": {"real_imu"},
     "real.tolerance=0.04": {"real_chunk", "real_phase", "real_imu"},
     "plot.dpi=99": PLOT_RULES | {"real_fig", "realism"},
     "seed=1": {"synthesize", "segment", "ga_search", "train", "noise_chunk", "noise_inset", "real_chunk", "realism"},

@@ -190,7 +190,12 @@ class RealConfig:
     awinda_window_s: float = param(0.8, doc="swing bounds are searched this far either side of the thigh / knee "
                                    "peak, s", gt=0.0, le=60.0)
     awinda_pass_gap_s: float = param(2.5, doc="crossings whose thigh peaks are closer than this form one pass "
-                                     "(its first leg leads), s", gt=0.0, le=600.0)
+                                     "(numbered in the table's `pass` column), s", gt=0.0, le=600.0)
+    awinda_trail_max_delay_s: float = param(1.2, doc="a crossing is trailing when the other leg's crossing "
+                                            "thigh peak came at most this long before it (the next step: on "
+                                            "the Awinda laps the other leg's next thigh peak follows a crossing "
+                                            "by 0.77-0.95 s, the one after by 2.1-2.5 s); otherwise it leads, s",
+                                            gt=0.0, le=60.0)
 
     def __post_init__(self) -> None:
         s = "real"

@@ -433,9 +433,15 @@ def detect_awinda_crossings(angles: pd.DataFrame, cfg) -> list[AwindaCrossing]:
     peak: heel strike), so it carries the whole preceding stance.
 
     Roles. The laps carry no role labels these files can be aligned to better than ~1 s, so roles are inferred
-    from the order of the legs: crossings closer than ``awinda_pass_gap_s`` (peak to peak) form one pass over
-    an obstacle group; the leg that lifts high first in a pass leads (``leading``), the other leg's crossings
-    in that pass are ``trailing``.
+    from the steps: a crossing is ``trailing`` when the other leg's crossing came at most
+    ``awinda_trail_max_delay_s`` before it (peak to peak: the step before), and ``leading`` otherwise (the
+    first leg over its obstacle). Crossings closer than ``awinda_pass_gap_s`` (peak to peak) are numbered as
+    one pass over an obstacle group (``pass_index``). On the Awinda laps (Test 4) every crossing leads: at each
+    obstacle one leg steps high (thigh peak 60-79 deg, knee 81-92) and the other leg's next swing, 0.77-0.95 s
+    later, is a level one (thigh peak 31-40 deg, knee 57-72: not a crossing by the thresholds above); the
+    Dot sensors' logged foot heights say the same (docs/realism.md, "Swing durations"). An earlier rule (the
+    leg lifting first in a pass leads, the other leg's crossings of the pass trail) called the second leg's
+    high steps at later obstacles (2.1-4.3 s after the first leg's) trailing.
     """
     for col in ("t_s", "left_thigh_deg", "right_thigh_deg", "left_knee_deg", "right_knee_deg"):
         if col not in angles.columns:
@@ -463,13 +469,15 @@ def detect_awinda_crossings(angles: pd.DataFrame, cfg) -> list[AwindaCrossing]:
                                             float(t[end]), float(th[p]), float(kn[k_peak])))
             prev_end = end
     found.sort(key=lambda c: c.peak_t_s)
-    pass_index, first_leg, last_peak = -1, None, -np.inf
+    pass_index, last = -1, None
     for c in found:
-        if c.peak_t_s - last_peak > cfg.awinda_pass_gap_s:
-            pass_index, first_leg = pass_index + 1, c.leg
+        if last is None or c.peak_t_s - last.peak_t_s > cfg.awinda_pass_gap_s:
+            pass_index += 1
         c.pass_index = pass_index
-        c.role = "leading" if c.leg == first_leg else "trailing"
-        last_peak = c.peak_t_s
+        trails = (last is not None and last.leg != c.leg
+                  and c.peak_t_s - last.peak_t_s <= cfg.awinda_trail_max_delay_s)
+        c.role = "trailing" if trails else "leading"
+        last = c
     return found
 
 
