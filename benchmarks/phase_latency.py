@@ -156,7 +156,33 @@ def measure_estimators(trials, factories, repeats):
               f"{pct(ps[sw], 50):>8.0f} / {pct(ps[sw], 99):<8.0f} {100 * np.sqrt(np.mean(err ** 2)):>7.2f}")
         res[name] = (wall[sw], cpu[sw], err)
     print(f"  ({int(sw.sum())} in-swing updates of {sw.size} per method; repeats={repeats})")
+    kernel_calls(trials)
     return res
+
+
+def kernel_calls(trials):
+    """Print the paper estimator's DTW kernel calls and lanes computed per in-swing update (its search's
+    ``Match.sweeps`` / ``Match.lanes_computed``, beside ``evaluations``: the passes of the search run one candidate
+    after another); silent on a tree whose search does not report them."""
+    from obstacle_phase.phase import PhaseConfig, PhaseEstimator
+
+    try:
+        from obstacle_phase.phase.search import Match
+    except ImportError:  # an older tree
+        return
+    if "sweeps" not in Match._fields:
+        return
+    i_lanes, i_calls = Match._fields.index("lanes_computed"), Match._fields.index("sweeps")
+    lanes, calls = [], []
+    for _tid, rt, rk, t, y, _p in trials:
+        est = PhaseEstimator(reference_thigh_deg=rt, reference_knee_deg=rk, config=PhaseConfig())
+        for a, b in zip(t.tolist(), y.tolist()):
+            e = est.update(a, b)
+            if e.onset and e.valid and e.reason == "":
+                lanes.append(est._out[i_lanes])
+                calls.append(est._out[i_calls])
+    print(f"  paper: DTW kernel calls per in-swing update p50 {pct(calls, 50):.0f} / p99 {pct(calls, 99):.0f}, "
+          f"lanes computed mean {np.mean(lanes):.2f} (speculative ones included)")
 
 
 # -------------------------------------------------------------------------------------- 3. the kernel
