@@ -10,8 +10,9 @@ directory (so the code measured is the code in the tree, compiled now) unless ``
    thread CPU time of the in-swing updates (p50 / p99) and of all updates, and DTW passes per update. Wall
    clock includes every preemption by other processes; the thread CPU time is the estimator's own work.
 2. **Accuracy**: the heuristic search's progress RMSE beside the exhaustive grid's, on the same trials.
-3. **Kernel**: nanoseconds per visited band cell of the DTW kernel (one lane, and four lanes fused as the
-   compass search runs them) on the estimator's own inputs (CS', RS' and n' of in-swing updates), beside a
+3. **Kernel**: nanoseconds per visited band cell of the DTW kernels (one lane, four lanes fused, and the
+   lane-parallel SIMD kernel with one lane, four lanes at one window and four at the start points' windows, its
+   cells counted per lane) on the estimator's own inputs (CS', RS' and n' of in-swing updates), beside a
    minimal full DTW (the textbook recursion on a full accumulated matrix, as tslearn computes it: absolute
    cost, no band, no transform, no path length) on the same sequences, timed back to back in this process; the ratio is the kernel's overhead per cell over the
    minimum. Thread CPU time, median of several repeats.

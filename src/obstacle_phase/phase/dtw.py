@@ -10,7 +10,9 @@ end positions. Alongside it the kernel keeps the number of cells on the chosen p
 prefix lengths can be compared fairly (mean cost per path cell).
 
 One kernel, :func:`banded_open_end_lanes`, computes one or several passes ("lanes": transforms sharing one
-band) in one sweep; :func:`banded_open_end` is its allocating one-pass form. Everything is NumPy + numba
+band) in one sweep; :func:`banded_open_end` is its allocating one-pass form. :func:`banded_open_end_simd` computes
+up to ``LANES`` passes with their own transforms and windows as vectors across the lanes (explicit vector code,
+:mod:`obstacle_phase.phase.simd_row`), each lane bit for bit its one-lane pass. Everything is NumPy + numba
 (``cache=True``), no Python objects inside the loops; the work rows are 2-D/3-D buffers indexed by row parity,
 never array variables swapped per row (numba reference-counts every array binding).
 """
