@@ -298,6 +298,16 @@ trail_gain_per_distance_per_mm: 0.0012
 lead_knee_gain_sd: 0.12
 # as crossing_thigh_gain_sd for the lead swing (see lead_knee_gain_sd)
 lead_thigh_gain_sd: 0.16
+# posterior pelvic tilt at mid lead swing (C2 bump over the swing; the Kiel crossing: 6.8 deg, the segment
+# ends' mean minus the swing's minimum): the thigh against the vertical is the template's hip angle plus it
+lead_pelvic_tilt_deg: 6.8
+# as lead_pelvic_tilt_deg for the trailing swing (the Kiel crossing: 4.1 deg)
+trail_pelvic_tilt_deg: 4.1
+# loading-response knee flexion of the lead limb after its crossing landing, which holds the pelvis while the
+# trailing foot crosses (the Kiel crossing: 8.1 deg, the knee's maximum within 0.3 s of the landing's knee
+# minimum less that minimum; its trailing limb after its landing: 18.1 deg, for which the level value
+# loading_knee_flexion_deg is kept)
+lead_loading_knee_flexion_deg: 8.1
 # SD of the trailing swing's timing shift, share of the swing (see crossing_knee_gain_sd)
 crossing_timing_sd_share: 0.025
 # mean of the crossing swings' timing shift, share of the swing (negative: peaks later). The real swings' per-

@@ -54,11 +54,8 @@ def test_heuristic_finds_a_cost_within_1_percent_of_the_grid_on_the_default_tria
     assert np.mean(h <= 1.01 * g + 1e-9) > 0.8
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 10: on the generator whose lead swing follows the Xu 2025 curves and whose trailing swing durations "
-    "vary as the Awinda laps' (CV 7 -> 14 %), the heuristic search's progress RMSE on the first 6 default test "
-    "trials is 0.91 % against the grid's 0.71 % (tolerance 0.1 point; measured by the full suite at 9b2f639, landed as 5c89c68). "
-    "The data got harder for the heuristic, not the test: reported, left for the estimator's owner"))
+# (was a strict xfail, heuristic 0.91 % vs grid 0.71 %: with the Kiel pelvic tilt in the generator's crossing
+# swings, helper kiel, the first 6 default test trials give 0.52 % vs 0.72 %)
 def test_heuristic_progress_is_as_accurate_as_the_grid():
     trials = D.test_trials()[:6]
     err = {}

@@ -126,8 +126,9 @@ def test_crossing_toe_clearance_is_measured_on_the_toe_path(default_trials, role
 
 @pytest.mark.xfail(strict=True, reason=(
     "issue 10, known gap: with the real trailing knee/thigh curves the sagittal model's trailing toe passes "
-    "below the obstacle's top in 36 of the 48 default trials (min -248 mm, median -65 mm); the "
-    "mechanisms measured and why none landed: docs/realism.md, 'Toe clearance'"))
+    "below the obstacle's top in 38 of the 48 default trials (min -244 mm, median -74 mm; 36 before the Kiel "
+    "pelvic tilt and lead loading response): it passes the near edge at 0.23 of the swing, the Kiel toe at "
+    "0.35; what was measured and why none landed: docs/realism.md, 'Toe clearance'"))
 def test_trailing_toe_clears_the_obstacle_on_the_default_trials(default_trials):
     c = np.array([tr.params["trail_toe_clearance_mm"] for tr in default_trials])
     assert np.all(c > 0), np.sort(c)[:5]
@@ -135,10 +136,10 @@ def test_trailing_toe_clears_the_obstacle_on_the_default_trials(default_trials):
 
 @pytest.mark.xfail(strict=True, reason=(
     "issue 10, known gap: with the real knee/thigh curves on the lead leg too, the sagittal model's lead foot "
-    "reaches the obstacle late (toe over it at 0.5-0.86 of the swing, its highest at 0.35-0.45): the lead toe "
-    "passes below the obstacle's top in 43 of the 48 default trials (median -142 / -156 / -90 mm at "
-    "150-200 / 200-250 / 250-300 mm), the malleolus enters the obstacle's side-view rectangle in 36, its peak "
-    "stays below the obstacle's top in 1: docs/realism.md, 'Toe clearance'"))
+    "reaches the obstacle late (toe over it at 0.41-0.77 of the swing, median 0.60; highest at 0.50; Kiel: "
+    "0.49 / 0.54): with the Kiel pelvic tilt the lead toe passes below the obstacle's top in 34 of the 48 "
+    "default trials (43 before; median -103 / -113 / -38 mm at 150-200 / 200-250 / 250-300 mm), the "
+    "malleolus enters the obstacle's side-view rectangle in 33 (36 before): docs/realism.md, 'Toe clearance'"))
 def test_lead_foot_clears_the_obstacle_on_the_default_trials(default_trials):
     c = np.array([tr.params["lead_toe_clearance_mm"] for tr in default_trials])
     m = np.array([tr.params["lead_malleolus_obstacle_mm"] for tr in default_trials])

@@ -110,7 +110,8 @@ def synthetic_swings(cfg: SynthConfig, subjects: Sequence, height_mm: float, n_p
             swings = {s.kind: s for s in sim["plan"]["swings"]}
             for role, leg, kind, t_from in (("trailing", "L", "trail", swings["lead"].t_land_s),
                                             ("leading", "R", "lead", swings["approach"].t_land_s)):
-                th = np.rad2deg(sim["legs"][leg]["theta"])
+                # Xu's hip angle is relative to the pelvis: the model's is its thigh angle less the pelvic tilt
+                th = np.rad2deg(sim["legs"][leg]["theta"] - sim.get("pelvic_tilt_rad", 0.0))
                 ka = np.rad2deg(sim["legs"][leg]["kappa"])
                 summ = sim["summary"][kind]
                 t0, t1 = _segment(t, th, ka, t_from, summ["t_thigh_peak_s"], summ["t_knee_peak_s"])
@@ -471,6 +472,8 @@ FOOT_ROLES = ("leading", "trailing")
 #: the standing pelvis height is its median over the recording's first seconds (both the Kiel subject and
 #: the synthetic trials stand at least 1 s before walking)
 STANDING_S = 0.5
+#: the loading response's knee flexion is its maximum within this of the landing (the knee minimum), s
+LOADING_WINDOW_S = 0.3
 #: published bands (generator docstring): toe clearance, Sci Rep 2022 (older adults: lead 148/169/184, trailing
 #: 129/134/149 mm at obstacles of 10/20/30 % of leg length); minimum malleolus-obstacle distance, J Sports Sci
 #: Med 2014;13:724 (lead 16-17 cm, trailing 8-11 cm)
@@ -565,7 +568,8 @@ def crossing_measures(t: np.ndarray, legs: dict, pelvis_xz: np.ndarray, box: tup
     ``thigh_deg``, ``knee_deg``, ``toe_xz``, ``ankle_xz`` (optionally ``airborne``). Returns ``{role: foot measures + pelvis_to_obstacle_mm
     (pelvis x minus the near edge at the toe-over time: < 0 = pelvis before the obstacle) +
     pelvis_rise_at_toe_over_mm (pelvis height then above its standing height, the median over the first
-    :data:`STANDING_S`)}`` and ``"crossing"``: ``pelvis_excursion_mm`` (peak-to-peak pelvis height from the
+    :data:`STANDING_S`) + loading_knee_flexion_deg (the knee's flexion within :data:`LOADING_WINDOW_S` after
+    the segment's end, the landing)}`` and ``"crossing"``: ``pelvis_excursion_mm`` (peak-to-peak pelvis height from the
     lead segment's start to the trailing segment's end), ``pelvis_drop_at_lead_landing_mm`` (standing height
     minus the height at the lead segment's end), ``lead_ankle_ahead_of_pelvis_at_landing_mm`` and, where
     given, ``pelvic_tilt_range_deg`` / ``pelvic_tilt_mean_deg`` over the span."""
@@ -583,6 +587,17 @@ def crossing_measures(t: np.ndarray, legs: dict, pelvis_xz: np.ndarray, box: tup
     for m in out.values():
         m["pelvis_rise_at_toe_over_mm"] = (float(np.interp(m["t_over_s"], t, pelvis_xz[:, 1])) - z_stand
                                            if np.isfinite(m["t_over_s"]) else nan)
+    for role in FOOT_ROLES:  # loading response after the landing: knee flexion from the segment's end
+        m, knee = out[role], np.asarray(legs[role]["knee_deg"], float)
+        after = (t >= m["t1_s"]) & (t <= m["t1_s"] + LOADING_WINDOW_S)
+        m["loading_knee_flexion_deg"] = (float(np.nanmax(knee[after]) - np.interp(m["t1_s"], t, knee))
+                                         if after.any() else nan)
+    if pelvic_tilt_deg is not None:  # posterior tilt at mid-swing: the ends' mean minus the swing's minimum
+        for m in out.values():
+            seg = (t >= m["t0_s"]) & (t <= m["t1_s"])
+            m["pelvic_tilt_posterior_deg"] = (
+                float(0.5 * (np.interp(m["t0_s"], t, pelvic_tilt_deg) + np.interp(m["t1_s"], t, pelvic_tilt_deg))
+                      - np.nanmin(pelvic_tilt_deg[seg])) if seg.any() else nan)
     t_land = out["leading"]["t1_s"]
     cross = {"pelvis_excursion_mm": float(np.nanmax(pelvis_xz[span, 1]) - np.nanmin(pelvis_xz[span, 1]))
              if span.any() else nan,
@@ -628,7 +643,8 @@ def synthetic_crossing_measures(cfg: SynthConfig, subjects: Sequence, seed: int,
                 legs[role] = {"thigh_deg": np.rad2deg(d["theta"]), "knee_deg": np.rad2deg(d["kappa"]),
                               "toe_xz": d["toe_xz"], "ankle_xz": d["ankle_xz"],
                               "airborne": (swings[kind].t_off_s, swings[kind].t_land_s)}
-            tilt = sim.get("pelvic_tilt_deg")
+            # the model's posterior tilt (rad) as the Kiel measure's pelvic tilt (deg, anterior positive)
+            tilt = -np.rad2deg(sim["pelvic_tilt_rad"]) if "pelvic_tilt_rad" in sim else None
             out.append(crossing_measures(sim["t_s"], legs, sim["pelvis_xz"],
                                          (plan["x_near"], plan["x_far"], plan["height"]), tilt))
     return out
@@ -640,6 +656,13 @@ FOOT_HEIGHT_MM = 0
 #: pelvis heights: within this of the one Kiel crossing. A stated choice: one crossing gives no between-trial
 #: SD; 25 mm is half the model's former cap on the pelvis drop (``pelvis_max_drop_mm`` 50, "a few centimetres")
 PELVIS_HEIGHT_TOL_MM = 25.0
+
+
+#: the posterior pelvic tilt at mid-swing: within 1 deg of the Kiel crossing's (the generator takes it from there;
+#: the row checks that the swing's thigh carries it: a 1 deg tilt moves the toe ~12 mm at a 700 mm radius)
+PELVIC_TILT_TOL_DEG = 1.0
+#: the loading response's knee flexion: within the knee's peak tolerance of the Xu rows (:data:`RMSE_TARGET_DEG`)
+LOADING_FLEXION_TOL_DEG = RMSE_TARGET_DEG["knee"]
 
 
 def _band(lo: float, hi: float, real: float) -> tuple[float, float]:
@@ -660,7 +683,9 @@ def foot_rows(real: dict, synth: list[dict], young_adult_share: float) -> pd.Dat
     - ``over_share`` / ``peak_share`` (toe): median share of the segment at which the toe passes the near edge /
       is highest, within :data:`FOOT_SHARE_TOL` of Kiel's;
     - ``to_obstacle_at_toe_over_mm`` (pelvis): within :data:`PELVIS_DISTANCE_TOL_MM`; ``rise_at_toe_over_mm``
-      (pelvis, above standing): within :data:`PELVIS_HEIGHT_TOL_MM`.
+      (pelvis, above standing): within :data:`PELVIS_HEIGHT_TOL_MM`; ``tilt_posterior_mid_swing_deg`` (pelvis:
+      the segment ends' mean tilt minus the swing's most posterior) within :data:`PELVIC_TILT_TOL_DEG`;
+      ``loading_flexion_deg`` (knee, after the role's landing) within :data:`LOADING_FLEXION_TOL_DEG`.
 
     Role ``crossing``: pelvis ``excursion_mm``, ``drop_at_lead_landing_mm``, ``lead_ankle_ahead_at_landing_mm``
     (within :data:`PELVIS_HEIGHT_TOL_MM` / :data:`PELVIS_DISTANCE_TOL_MM`) and ``tilt_range_deg`` (synthetic /
@@ -704,6 +729,16 @@ def foot_rows(real: dict, synth: list[dict], young_adult_share: float) -> pd.Dat
             med = float(np.median(arr(role, key)))
             add(role, "pelvis", measure, rr[key], med, med - rr[key], f"|synthetic - real| <= {tol:g}",
                 abs(med - rr[key]) <= tol)
+        med = float(np.median(arr(role, "loading_knee_flexion_deg")))
+        add(role, "knee", "loading_flexion_deg", rr["loading_knee_flexion_deg"], med,
+            med - rr["loading_knee_flexion_deg"], f"|synthetic - real| <= {LOADING_FLEXION_TOL_DEG:g}",
+            abs(med - rr["loading_knee_flexion_deg"]) <= LOADING_FLEXION_TOL_DEG)
+        if "pelvic_tilt_posterior_deg" in rr:
+            v = arr(role, "pelvic_tilt_posterior_deg")
+            med = float(np.median(v)) if len(v) else 0.0
+            add(role, "pelvis", "tilt_posterior_mid_swing_deg", rr["pelvic_tilt_posterior_deg"], med,
+                med - rr["pelvic_tilt_posterior_deg"], f"|synthetic - real| <= {PELVIC_TILT_TOL_DEG:g}",
+                abs(med - rr["pelvic_tilt_posterior_deg"]) <= PELVIC_TILT_TOL_DEG)
     rc = real["crossing"]
     for key, measure, tol in (("pelvis_excursion_mm", "excursion_mm", PELVIS_HEIGHT_TOL_MM),
                               ("pelvis_drop_at_lead_landing_mm", "drop_at_lead_landing_mm", PELVIS_HEIGHT_TOL_MM),

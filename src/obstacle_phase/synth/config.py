@@ -357,6 +357,21 @@ class SynthConfig:
     lead_thigh_gain_sd: float = param(
         0.16, ge=0.0, le=1e6,
         doc="as crossing_thigh_gain_sd for the lead swing (see lead_knee_gain_sd)")
+    # --- helper kiel (issue 10): pelvis and feet over the obstacle, from the Kiel crossing
+    lead_pelvic_tilt_deg: float = param(
+        6.8, ge=-30.0, le=30.0,
+        doc="posterior pelvic tilt at mid lead swing (C2 bump over the swing; the Kiel crossing: 6.8 deg, the "
+            "segment ends' mean minus the swing's minimum): the thigh against the vertical is the template's hip "
+            "angle plus it")
+    trail_pelvic_tilt_deg: float = param(
+        4.1, ge=-30.0, le=30.0,
+        doc="as lead_pelvic_tilt_deg for the trailing swing (the Kiel crossing: 4.1 deg)")
+    lead_loading_knee_flexion_deg: float = param(
+        8.1, ge=0.0, le=90.0,
+        doc="loading-response knee flexion of the lead limb after its crossing landing, which holds the pelvis "
+            "while the trailing foot crosses (the Kiel crossing: 8.1 deg, the knee's maximum within 0.3 s of the "
+            "landing's knee minimum less that minimum; its trailing limb after its landing: 18.1 deg, for which "
+            "the level value loading_knee_flexion_deg is kept)")
     crossing_timing_sd_share: float = param(
         0.025, ge=0.0, le=1e6,
         doc="SD of the trailing swing's timing shift, share of the swing (see crossing_knee_gain_sd)")

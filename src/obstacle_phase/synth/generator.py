@@ -12,7 +12,8 @@ Model
   epicondyle -> lateral malleolus, so the model's joint angles *are* METHOD section 2's marker angles (the
   x-z projection: sagittal plane = walking direction and vertical). The crest-to-malleolus length is the
   hand-measured leg length (the clinical ASIS-malleolus measure); it is split into thigh and shank in Winter's
-  ratio. The pelvis is one moving point shared by both legs (pelvic tilt and rotation are left out).
+  ratio. The pelvis is one moving point shared by both legs; its only orientation is a posterior tilt over
+  each crossing swing (below); rotation and obliquity are left out.
   Each foot is a rigid segment (heel, lateral malleolus, toe tip; Winter's foot length and ankle height)
   hinged at the malleolus by a sagittal ankle angle (the foot's pitch = shank angle + ankle angle).
 - Stance: a foot stands flat, or in its heel rise (terminal stance + pre-swing, the last 31 % of the cycle
@@ -46,8 +47,12 @@ Model
   thigh rises at once); it reaches toe-off with its thigh already rising and its knee at 50-55 deg, takes the
   template up where the template's knee has that flexion, and gains the template's thigh flexion from its
   stance minimum (``lead_stance_rise_counted_share`` of the stance rise counted); its gains have their own
-  SDs (``lead_*_gain_sd``, no distance term). The foot follows by forward kinematics: both toe clearances
-  are measured, not imposed (see Known limits).
+  SDs (``lead_*_gain_sd``, no distance term). The templates are hip angles (relative to the pelvis): over
+  each crossing swing the pelvis tilts posteriorly by a C2 bump peaking mid-swing (``lead_pelvic_tilt_deg``
+  6.8, ``trail_pelvic_tilt_deg`` 4.1: the Kiel crossing's excursions), so the thigh against the vertical (what
+  the markers and IMUs see) is the template's hip angle plus the tilt, and the realism table compares the
+  hip angle (thigh less tilt) with Xu's. The foot follows by forward kinematics: both toe clearances are
+  measured, not imposed (see Known limits).
 - Level swings (approach and closing steps): the malleolus follows a planned path: forward, a C2 quintic
   from the toe-off state; up, C2 quintics through one height peak at the knee-peak share. The ankle
   joint follows its sagittal profile: push-off plantarflexion at toe-off (the stance state), dorsiflexion to
@@ -125,6 +130,12 @@ Published values and what each is used for
   later). The model's timing is unchanged by them: its trailing swing is a plausible draw of this subject's
   (0.46 SD); the 0.90 s the Awinda "trailing" swings gave was a lead-type swing's. Measured: the ``swing``
   rows of ``results/tables/realism.csv``.
+- The same Kiel crossing, feet and pelvis (one subject, one crossing, right leg leading;
+  ``obstacle_phase.sim.realism.kiel_measures``, the ``toe`` / ``malleolus`` / ``pelvis`` / ``knee`` rows of ``results/tables/realism.csv``): posterior pelvic tilt at mid-swing (ASIS-PSIS line; the
+  segment ends' mean less the swing's minimum) 6.8 deg lead, 4.1 deg trailing (``*_pelvic_tilt_deg``); knee
+  flexion in the loading response after the lead landing 8.1 deg (``lead_loading_knee_flexion_deg``; the
+  trailing limb's 18.1, the level ``loading_knee_flexion_deg`` 15 kept). Measured there and not met by the
+  model (docs/realism.md): each toe passes the obstacle with the pelvis over the other foot's malleolus.
 - Moosabhoy & Gard 2006: level-walking minimum toe clearance 1.9 cm (``level_min_toe_clearance_mm``, the
   approach and closing steps).
 - Perry & Burnfield 2010 (Gait Analysis, 2nd ed.): swing 40 % and each double support 10 % of the cycle
@@ -161,22 +172,27 @@ swing, the foot pitch at toe-off, the young-adult clearance share, the support-t
 double support after the lead landing, the lead landing floor, the mounting misalignment and the gyro
 random-walk drift, the trailing clearance-per-distance magnitude.
 
-Known limits (measured over the default 48 trials; see the tests and the realism table). The trailing
-swing's joint curves are the real ones, but the sagittal model (no pelvic elevation, hip abduction or
-circumduction, a pelvis already past the obstacle when the trailing foot leaves) does not carry the foot over
-the obstacle with them: the trailing toe passes below the obstacle's top while over it in 36 of the 48 trials
-(toe clearance median -65 mm, 5-95 % -196 / +120 mm, minimum -130 / -248 / -224 mm at obstacles of 150-200 /
-200-250 / 250-300 mm; nearest malleolus approach median 124 mm, published 8-11 cm; what was tried against it:
-docs/realism.md). Nothing downstream reads the trailing foot, but the trailing foot is not a physical crossing. The
-lead swing follows the same real curves and its foot reaches the obstacle late (toe over it at 0.5-0.86 of
-the swing, highest at 0.35-0.45): its toe passes below the obstacle's top in 43 of the 48 default trials
-(median -142 / -156 / -90 mm at 150-200 / 200-250 / 250-300 mm), its malleolus (the network's input, the
-IMU on that ankle) enters the obstacle's side-view rectangle in 36 and peaks 255-673 mm above standing
-(docs/realism.md). Its thigh rises 3.7-4.8 x as fast as the real one over the first 10 % of its segment (a
-sharp minimum in the short heel rise). The real swing starts at the hip minimum in pre-swing; the synthetic
-trailing thigh's minimum is at toe-off, so the synthetic segment holds the template's pre-swing part in the
-air. Keeping the pelvis within a few centimetres needs a shorter crossing step than the published placement
-for most trials (lead heel lands about 15 cm past the obstacle, 28 cm published). The trailing knee at
+Known limits (measured over the default 48 trials with ``obstacle_phase.sim.realism.synthetic_crossing_measures``;
+see the tests, the realism table and docs/realism.md, "Toe clearance"). Both crossing swings follow real joint
+curves, but the sagittal model (no hip abduction, circumduction or pelvic obliquity; the pelvis's path set by
+the placement and speed) does not carry the feet over the obstacle with them. The trailing toe passes below
+the obstacle's top while over it in 38 of the 48 trials (median -74 mm, minimum -244 mm; 36 before the Kiel
+tilt and loading response, which raise the pelvis over the lead leg but turn the trailing leg forward while
+its toe is behind the hip): it passes the near edge at 0.23 of the swing (Kiel 0.35), having left the ground
+at the segment's start (the real foot leaves at ~0.16). Nothing downstream reads the trailing foot, but it is
+not a physical crossing. The lead toe passes below in 34 (43 before the tilt; median -103 / -113 / -38 mm at
+150-200 / 200-250 / 250-300 mm) and its malleolus (the network's input, the IMU on that ankle) enters the
+obstacle's side-view rectangle in 33: the toe is highest at 0.50 of the swing but over the near edge at 0.60
+(Kiel 0.49), with the pelvis 300 mm past the trailing malleolus and 48 mm below standing (Kiel: over it, 12 mm
+above): with the Xu knee (peaks 106-127 deg; Kiel 82) the foot hangs under the pelvis at the knee peak.
+Timing the lead swing so that the pelvis is over the trailing malleolus at the toe-over (as in Kiel; with
+the tilt) clears 34 of 48 lead toes but lands the lead foot 0.56 leg lengths ahead of the pelvis with a 151 mm pelvis drop
+(Kiel 0.37, 63 mm) and puts 46 trailing toes through the obstacle: not landed. Its thigh rises 3.7-4.8 x as
+fast as the real one over the first 10 % of its segment (a sharp minimum in the short heel rise). The real
+swing starts at the hip minimum in pre-swing; the synthetic trailing thigh's minimum is at toe-off, so the
+synthetic segment holds the template's pre-swing part in the air. Keeping the pelvis within a few
+centimetres needs a shorter crossing step than the published placement for most trials (lead heel lands
+about 15 cm past the obstacle, 28 cm published, 43 cm in Kiel). The trailing knee at
 toe-off is 22.6 deg (SD 6.3, min 1: the leg stretched; Kiel 40 deg marker angle, Xu force plates 46 deg):
 at that toe-off the Kiel pelvis is 0.59 leg lengths ahead of the trailing ankle (model 0.55) but 82 mm
 below its highest (model 32 mm below standing), and a longer double support (Kiel's 0.195 s) with this
@@ -514,7 +530,10 @@ def _pelvis(t: np.ndarray, plan: dict, feet: dict, cfg: SynthConfig, body: _Body
         for s in plan["swings"]:
             if s.leg == leg:
                 dur = cfg.loading_share_of_cycle * (s.t_land_s - s.t_off_s) / cfg.swing_share_of_cycle
-                bump += _smoothstep_bump((t - s.t_land_s) / dur)
+                # the lead limb's loading response after the crossing landing: the Kiel crossing's
+                flex = (cfg.lead_loading_knee_flexion_deg / cfg.loading_knee_flexion_deg
+                        if s.kind == "lead" and cfg.loading_knee_flexion_deg > 0 else 1.0)
+                bump += flex * _smoothstep_bump((t - s.t_land_s) / dur)
         reach = body.reach_mm(k_min + k_load * bump)
         dx = np.minimum(np.abs(px - x_ankle), 0.999 * reach)
         return z_ankle + np.sqrt(reach**2 - dx**2)
@@ -799,6 +818,13 @@ def _solve_crossing_swing(sw: _Swing, ts: np.ndarray, idx: np.ndarray, pelvis: n
         arr[i_b:] = quintic_hermite(ts[i_b:], np.array([ts[i_b], t1]), np.array([arr[i_b], b1[0]]),
                                     np.array([(arr[i_b + 1] - arr[i_b - 1]) / (2 * dt), b1[1]]),
                                     np.array([(arr[i_b + 1] - 2 * arr[i_b] + arr[i_b - 1]) / dt**2, b1[2]]))
+    # the templates are hip angles (relative to the pelvis); the pelvis tilts posteriorly over the swing (a C2
+    # bump peaking mid-swing, the Kiel crossing's excursion), which turns the whole leg forward: the thigh
+    # against the vertical is the hip angle plus that tilt
+    tilt = np.deg2rad(cfg.lead_pelvic_tilt_deg if sw.kind == "lead" else cfg.trail_pelvic_tilt_deg) \
+        * _smoothstep_bump(u)
+    th_s = th_s + tilt
+    legs["pelvic_tilt"][idx] += tilt
     _, ankle = forward_kinematics(pelvis[idx], th_s, ka_s, body.thigh_mm, body.shank_mm)
     heel, toe = _foot_points(ankle, th_s - ka_s + an_s, body)
     toe_c, foot_c = _clearance(heel, toe, sw.box)
@@ -834,14 +860,17 @@ def simulate(subject, cfg: SynthConfig, rng: np.random.Generator) -> dict:
         an[on] = pitch[on] - (th[on] - ka[on])
         legs[leg] = {"theta": th, "kappa": ka, "ankle": an, "stance_ankle_xz": ankle}
     summary = {}
+    legs["pelvic_tilt"] = np.zeros(n)  # posterior pelvic tilt, rad (filled by the crossing swings)
     for sw in plan["swings"]:
         summary[sw.kind] = _solve_swing(sw, t, pelvis, legs, cfg, body)
+    pelvic_tilt = legs.pop("pelvic_tilt")
     for leg in LEGS:
         d = legs[leg]
         _, d["ankle_xz"] = forward_kinematics(pelvis, d["theta"], d["kappa"], body.thigh_mm, body.shank_mm)
         d["pitch"] = d["theta"] - d["kappa"] + d["ankle"]
         d["heel_xz"], d["toe_xz"] = _foot_points(d["ankle_xz"], d["pitch"], body)
-    return {"t_s": t, "pelvis_xz": pelvis, "legs": legs, "plan": plan, "body": body, "summary": summary}
+    return {"t_s": t, "pelvis_xz": pelvis, "legs": legs, "plan": plan, "body": body, "summary": summary,
+            "pelvic_tilt_rad": pelvic_tilt}
 
 
 def _pelvis_excursion_mm(sim: dict) -> float:
