@@ -120,7 +120,8 @@ def test_synthetic_measures_agree_with_the_generator_summary():
 
 def _measures(clearance, malleolus, share=0.5):
     role = {"toe_clearance_mm": clearance, "malleolus_obstacle_mm": malleolus, "toe_over_share": share,
-            "toe_peak_share": share, "pelvis_to_obstacle_mm": 0.0, "pelvis_rise_at_toe_over_mm": 0.0}
+            "toe_peak_share": share, "pelvis_to_obstacle_mm": 0.0, "pelvis_rise_at_toe_over_mm": 0.0,
+            "loading_knee_flexion_deg": 8.0}
     cross = {"pelvis_excursion_mm": 60.0, "pelvis_drop_at_lead_landing_mm": 50.0,
              "lead_ankle_ahead_of_pelvis_at_landing_mm": 300.0}
     return {r: dict(role) for r in FOOT_ROLES} | {"crossing": cross}
@@ -140,6 +141,7 @@ def test_foot_rows_targets():
     # the malleolus band (lead 160-170) widened to Kiel's 145
     assert rows.loc[("leading", "malleolus", "obstacle_distance_median_mm"), "target"] == "145-170"
     assert rows.loc[("leading", "toe", "over_share"), "holds"]
+    assert rows.loc[("leading", "knee", "loading_flexion_deg"), "holds"]  # 8 against 8
     # a pelvis that does not tilt (no tilt in the synthetic measures): ratio 0, fails
     assert not rows.loc[("crossing", "pelvis", "tilt_range_deg"), "holds"]
     assert (rows["n_real"] == 1).all() and (rows["n_synthetic"] == 3).all()
