@@ -258,6 +258,8 @@ def test_headline_gains_real_rows_beside_each_phase_claim():
     assert list(rm.project_value) == pytest.approx([10.0, 12.0, 10.0]) and not rm.holds.any()
     aw = t[t.source == "real: Awinda laps (40 Hz IMU)"]
     assert list(aw.project_value) == pytest.approx([68.0, 5.8])
+    # the detail names the legs and roles the crossings had (here: one left leading crossing group)
+    assert aw.iloc[0].detail == "11 crossing swings; legs: left; roles: leading"
     # the synthetic rows keep their source
     assert t.iloc[i_rate].source == "synthetic"
     # no real tables: the headline is as before

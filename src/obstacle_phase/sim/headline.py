@@ -205,6 +205,10 @@ def real_claims(real: pd.DataFrame | None, paper_cfg, imu: pd.DataFrame | None =
         for col in ("leg", "method", "progress_rmse", "accuracy"):
             if col not in imu.columns:
                 raise DataError(f"{imu_path}: column '{col}' missing (expected the Awinda table)")
+        # which legs and roles the crossings had (the Awinda laps: every crossing leads, sim.real)
+        per = imu[imu["leg"] != "all"]
+        legs = ", ".join(sorted(set(per["leg"].astype(str)))) or "none"
+        roles = ", ".join(sorted(set(per["role"].astype(str)))) if "role" in per.columns else "unknown"
         for method in REAL_METHODS:
             g = imu[(imu["leg"] == "all") & (imu["method"] == method)]
             if g.empty:
@@ -217,7 +221,7 @@ def real_claims(real: pd.DataFrame | None, paper_cfg, imu: pd.DataFrame | None =
                 "paper_value": 100.0 * paper_cfg.rate_accuracy, "project_value": 100.0 * float(r["accuracy"]),
                 "project_sd": np.nan, "unit": "% of updates",
                 "holds": bool(float(r["accuracy"]) >= paper_cfg.rate_accuracy - 1e-12),
-                "detail": f"{n_tr} crossing swings, both legs and roles", "source": AWINDA_SOURCE})
+                "detail": f"{n_tr} crossing swings; legs: {legs}; roles: {roles}", "source": AWINDA_SOURCE})
             out["rmse"].append({
                 "claim": f"  on real IMU crossings: progress RMSE under real sensor noise ({method})",
                 "paper_value": 100.0 * paper_cfg.noise_progress_rmse_max,
