@@ -417,6 +417,25 @@ def _first_minimum(x: np.ndarray, start: int, stop: int, prominence: float = 3.0
     return start + int(mins[0] if mins.size else np.argmin(seg))
 
 
+def knee_peak_near(kn: np.ndarray, p: int, w: int) -> int:
+    """Index of the knee's peak of the swing whose thigh peaks at ``p``: the knee peaks mid-swing, before the
+    thigh does (and not in the next swing), so it is searched from ``w // 2`` samples before ``p`` to
+    ``w // 4`` after."""
+    k_lo, k_hi = max(0, p - w // 2), min(len(kn) - 1, p + w // 4)
+    return k_lo + int(np.argmax(kn[k_lo:k_hi + 1]))
+
+
+def swing_bounds(th: np.ndarray, kn: np.ndarray, p: int, w: int) -> tuple[int, int, int]:
+    """``(onset, knee_peak, end)`` sample indices of the swing whose thigh peaks at ``p`` (the Xu segment):
+    onset = the thigh minimum in the ``w`` samples before ``p``, the knee peak (:func:`knee_peak_near`), end =
+    the first knee minimum (prominence 3 deg) within ``w`` samples after the knee peak."""
+    lo = max(0, p - w)
+    k_peak = knee_peak_near(kn, p, w)
+    end = _first_minimum(kn, k_peak, min(len(kn) - 1, k_peak + w))
+    onset = lo + int(np.argmin(th[lo:p + 1]))
+    return onset, k_peak, end
+
+
 def detect_awinda_crossings(angles: pd.DataFrame, cfg) -> list[AwindaCrossing]:
     """Crossing swings of both legs in ``angles`` (:func:`obstacle_phase.io.awinda.sagittal_angles`).
 
@@ -456,12 +475,7 @@ def detect_awinda_crossings(angles: pd.DataFrame, cfg) -> list[AwindaCrossing]:
         peaks = _peaks(th, rate, 10.0)
         prev_end = None
         for p in peaks:
-            lo = max(0, p - w)
-            # the knee peaks mid-swing, before the thigh does (and not in the next swing)
-            k_lo, k_hi = max(0, p - w // 2), min(len(t) - 1, p + w // 4)
-            k_peak = k_lo + int(np.argmax(kn[k_lo:k_hi + 1]))
-            end = _first_minimum(kn, k_peak, min(len(t) - 1, k_peak + w))
-            onset = lo + int(np.argmin(th[lo:p + 1]))
+            onset, k_peak, end = swing_bounds(th, kn, p, w)
             is_crossing = (cfg.awinda_thigh_peak_min_deg <= th[p] <= cfg.awinda_thigh_peak_max_deg
                            and kn[k_peak] >= cfg.awinda_knee_peak_min_deg)
             if is_crossing and prev_end is not None and prev_end < onset and end > k_peak:

@@ -270,7 +270,7 @@ def awinda_swings(angles: pd.DataFrame, real_cfg) -> pd.DataFrame:
     ``knee_peak_deg``, ``crossing`` (thigh and knee peaks in the crossing bands of ``real_cfg``) and
     ``after_crossing`` (the first swing of the other leg after a crossing swing: where a two-limb crossing's
     trailing swing would be)."""
-    from obstacle_phase.sim.real import _first_minimum, _peaks
+    from obstacle_phase.sim.real import _peaks, swing_bounds
 
     t = angles["t_s"].to_numpy(float)
     rate = round(1.0 / float(np.median(np.diff(t))), 6)
@@ -280,11 +280,7 @@ def awinda_swings(angles: pd.DataFrame, real_cfg) -> pd.DataFrame:
         th = angles[f"{leg}_thigh_deg"].to_numpy(float)
         kn = angles[f"{leg}_knee_deg"].to_numpy(float)
         for p in _peaks(th, rate, 10.0):
-            lo = max(0, p - w)
-            k_lo, k_hi = max(0, p - w // 2), min(len(t) - 1, p + w // 4)
-            k_peak = k_lo + int(np.argmax(kn[k_lo:k_hi + 1]))
-            end = _first_minimum(kn, k_peak, min(len(t) - 1, k_peak + w))
-            onset = lo + int(np.argmin(th[lo:p + 1]))
+            onset, k_peak, end = swing_bounds(th, kn, p, w)
             rows.append({"leg": leg, "onset_t_s": float(t[onset]), "peak_t_s": float(t[p]),
                          "end_t_s": float(t[end]), "duration_s": float(t[end] - t[onset]),
                          "thigh_peak_deg": float(th[p]), "knee_peak_deg": float(kn[k_peak]),
@@ -335,7 +331,7 @@ def kiel_swings(motion_tsv, window_s: float = 0.8, smoothing_s: float = 0.05, fo
     from obstacle_phase.io.bids import BidsUnitWarning, position_factor_mm, read_bids_mocap, read_bids_motion
     from obstacle_phase.kinematics import leg_angles_deg, parse_vertical_axis, sagittal_frame
     from obstacle_phase.segmentation import smooth_for_detection
-    from obstacle_phase.sim.real import _first_minimum, _peaks
+    from obstacle_phase.sim.real import _peaks, knee_peak_near, swing_bounds
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", BidsUnitWarning)  # the m-that-is-mm correction, reported by import
@@ -345,14 +341,17 @@ def kiel_swings(motion_tsv, window_s: float = 0.8, smoothing_s: float = 0.05, fo
     mk, rate = bm.mocap.markers, float(bm.mocap.rate_hz)
     t = np.asarray(mk.t_s, float)
 
-    def filled(name: str) -> np.ndarray:
-        xyz = np.array(mk.marker(name), float)
+    def gaps_filled(xyz, what: str) -> np.ndarray:  # marker gaps linearly interpolated
+        xyz = np.array(xyz, float)
         ok = np.isfinite(xyz).all(axis=1)
         if ok.sum() < 2:
-            raise DataError(f"{motion_tsv}: marker {name}: expected it visible in the recording")
+            raise DataError(f"{motion_tsv}: {what}: expected it visible in the recording")
         for c in range(3):
             xyz[~ok, c] = np.interp(t[~ok], t[ok], xyz[ok, c])
         return xyz
+
+    def filled(name: str) -> np.ndarray:
+        return gaps_filled(mk.marker(name), f"marker {name}")
 
     pelvis = 0.5 * (filled("L_ILIAC") + filled("R_ILIAC"))
     fwd, up = sagittal_frame(pelvis, filled("R_MALLEOLUS"), parse_vertical_axis(bm.mocap.vertical_axis), 200.0,
@@ -364,12 +363,7 @@ def kiel_swings(motion_tsv, window_s: float = 0.8, smoothing_s: float = 0.05, fo
     def on_ground(point: str) -> np.ndarray:
         if point not in points:
             raise DataError(f"{motion_tsv}: tracked point {point}: missing (expected it for the foot events)")
-        xyz = np.array(motion.xyz(point, "POS"), float) * factor
-        ok = np.isfinite(xyz).all(axis=1)
-        if ok.sum() < 2:
-            raise DataError(f"{motion_tsv}: tracked point {point}: expected it visible in the recording")
-        for c in range(3):
-            xyz[~ok, c] = np.interp(t[~ok], t[ok], xyz[ok, c])
+        xyz = gaps_filled(np.array(motion.xyz(point, "POS"), float) * factor, f"tracked point {point}")
         z = smooth_for_detection(xyz @ up, rate, smoothing_s)
         v = np.gradient(smooth_for_detection(xyz @ fwd, rate, smoothing_s), t) / 1000.0
         return (z < np.percentile(z, 5) + floor_band_mm) & (np.abs(v) < slow_mps)
@@ -381,16 +375,12 @@ def kiel_swings(motion_tsv, window_s: float = 0.8, smoothing_s: float = 0.05, fo
         th, kn = smooth_for_detection(thigh, rate, smoothing_s), smooth_for_detection(knee, rate, smoothing_s)
         best = None
         for p in _peaks(th, rate, 10.0):
-            k_lo, k_hi = max(0, p - w // 2), min(len(t) - 1, p + w // 4)
-            k_peak = k_lo + int(np.argmax(kn[k_lo:k_hi + 1]))
+            k_peak = knee_peak_near(kn, p, w)
             if best is None or kn[k_peak] > kn[best[1]]:
                 best = (p, k_peak)
         if best is None:
             raise DataError(f"{motion_tsv}: marker angles of leg {s}: expected a swing (thigh peak)")
-        p, k_peak = best
-        lo = max(0, p - w)
-        onset = lo + int(np.argmin(th[lo:p + 1]))
-        end = _first_minimum(kn, k_peak, min(len(t) - 1, k_peak + w))
+        onset, k_peak, end = swing_bounds(th, kn, best[0], w)
         toe, heel = (on_ground(f.format(s=s.lower())) for f in foot_points)
         before, after = np.flatnonzero(toe[:k_peak]), k_peak + np.flatnonzero(heel[k_peak:])
         if not before.size or not after.size:
