@@ -429,29 +429,6 @@ def make_simd_work(m_cols: int) -> SimdWork:
 
 
 @nb.njit(cache=True, nogil=True)
-def make_simd_work_nb(m_cols):
-    """:func:`make_simd_work` inside compiled code."""
-    return SimdWork(np.zeros((2, m_cols + COL_PAD, LANES)), np.zeros((2, m_cols + COL_PAD, LANES), dtype=np.int64),
-                    np.zeros((2, m_cols + COL_PAD, LANES)), np.zeros((LP_ROWS, LANES)), np.zeros((LANES, 4)))
-
-
-@nb.njit(cache=True, nogil=True)
-def _fill_segments_simd(rs, s_y, t_y, j_max, segment, seg, lane):
-    """:func:`fill_segments` into the lane-innermost layout (column j at index j + 1)."""
-    m_cols = rs.shape[0]
-    fa = s_y * (rs[0] - t_y)
-    for j in range(j_max + 1):
-        fb = s_y * (rs[j + 1] - t_y) if j + 1 < m_cols else fa
-        if segment:
-            seg[0, j + 1, lane] = min(fa, fb)
-            seg[1, j + 1, lane] = max(fa, fb)
-        else:
-            seg[0, j + 1, lane] = fa
-            seg[1, j + 1, lane] = fa
-        fa = fb
-
-
-@nb.njit(cache=True, nogil=True)
 def _best_end_simd(cs, rs, s_y, t_y, rows, plen, p, lane, a, b, cost_mode, norm):
     """:func:`best_end` on the lane-innermost layout."""
     n_rows = cs.shape[0]
