@@ -63,8 +63,8 @@ sy_grid_step: 0.025
 # an amplitude), and the finest step of its compass search
 sy_step: 0.0
 # heuristic: the finest s_y step while tracking (0.02 = sy_track_step: the compass runs one level; a second
-# one at 0.01 cost 30 % more DTW passes per update for no accuracy on the default trials, issue 3's latency
-# goal)
+# one at 0.01 cost 30 % more DTW passes per update for no accuracy on the default trials, against the 150 Hz
+# latency goal)
 sy_min_step: 0.02
 # heuristic: s_y values of the global scan run on every update after the first ones (0: none)
 sy_scan_points: 4

@@ -69,8 +69,8 @@ methods:
 tolerance: 0.05
 # latency as in the rate simulation (measured: the paper's method; fixed: fixed_latency_s per update). Fixed
 # by default, as the noise sweep: on a loaded machine the measured mode let the load skip up to 10 % of the
-# estimator's 150 Hz samples (measured at 1938d22, load 7.6 on 2 cores), so the table would depend on what
-# else ran; the measured latency is still recorded
+# estimator's 150 Hz samples (load 7.6 on 2 cores), so the table would depend on what else ran; the measured
+# latency is still recorded
 latency_mode: fixed
 # latency of every update when latency_mode=fixed, seconds
 fixed_latency_s: 0.0005

@@ -1,4 +1,4 @@
-"""Helpers shared by every stage's structured config. No Hydra import: the estimator's config uses this too.
+"""Functions shared by every stage's structured config. No Hydra import: the estimator's config uses this too.
 
 A field is declared with its rules: ``name: float = param(0.05, doc="...", gt=0, le=1)`` (:func:`param`, a
 ``dataclasses.field`` whose metadata holds ``doc``, ``ge``/``gt``/``le``/``lt``, ``min_len``/``max_len`` of a

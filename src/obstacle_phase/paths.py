@@ -10,7 +10,7 @@ import string
 
 RESULTS = "results"
 
-# data (issue: recordings)
+# data (recordings)
 SYNTH_DIR = f"{RESULTS}/raw"
 SYNTH_MANIFEST = f"{SYNTH_DIR}/manifest.csv"
 SYNTH_SUBJECTS = f"{SYNTH_DIR}/subjects.csv"
@@ -48,7 +48,7 @@ def raw_subjects(raw_dir: str) -> str:
     return f"{raw_dir}/subjects.csv"
 
 
-# experiments (issue 5: rate simulation, noise sweep, Fig. 6, headline table, report)
+# experiments (rate simulation, noise sweep, Fig. 6, headline table, report)
 RATE_TABLE = f"{TABLES}/rate_accuracy.csv"
 RATE_TRIALS = f"{RESULTS}/rate/rate_trials.csv"
 #: measured update latency per rate and method: wall-clock, machine dependent (kept out of tables/)
@@ -83,7 +83,7 @@ HEADLINE_MD = f"{TABLES}/headline.md"
 REPORT_HTML = f"{RESULTS}/report.html"
 
 
-# model (issue 4: GA search, training, prediction, evaluation)
+# model (GA search, training, prediction, evaluation)
 GA_DIR = f"{RESULTS}/ga"
 GA_HISTORY = f"{GA_DIR}/history.csv"
 GA_BEST = f"{GA_DIR}/best_genome.yaml"
@@ -102,13 +102,13 @@ GA_HISTORY_PNG = f"{FIGURES}/ga_history.png"
 GA_HISTORY_PDF = f"{FIGURES}/ga_history.pdf"
 
 
-# realism of the generator against the Xu 2025 crossings (issue 10, section 3)
+# realism of the generator against the Xu 2025 crossings
 XU_ROOT = "data/external/xu2025-cross-obstacle"
 REALISM_CSV = f"{TABLES}/realism.csv"
 REALISM_FIG = f"{FIGURES}/realism.png"
 
 
-# real crossings (issue 10 section 2): the public datasets under data/external/<name>/
+# real crossings: the public datasets under data/external/<name>/
 EXTERNAL = "data/external"
 AWINDA_ROOT = f"{EXTERNAL}/awinda-obstacle-laps"
 #: one job's share of the real-crossing conditions (wildcard ``chunk``: 0 .. real.n_chunks - 1)
@@ -135,13 +135,13 @@ def external_files(root: str, pattern: str) -> list[str]:
     return sorted(str(p) for p in Path(root).glob(pattern))
 
 
-#: the Awinda session streamed (the mirror's one test) and its sensor-to-segment mapping
+#: the Awinda recording streamed (the mirror's one test) and its sensor-to-segment mapping
 AWINDA_SESSION = f"{AWINDA_ROOT}/Data/Awinda IMUs/Test 4"
 AWINDA_MAPPING = f"{AWINDA_ROOT}/Analysis/Setup/myIMUMappings.xml"
 
 
 def awinda_files() -> list[str]:
-    """The Awinda session's ``MT_*.txt`` exports and mapping when both are present, else none."""
+    """The Awinda recording's ``MT_*.txt`` exports and mapping when both are present, else none."""
     txt = external_files(AWINDA_SESSION, "MT_*.txt")
     xml = external_files(AWINDA_ROOT, "Analysis/Setup/myIMUMappings.xml")
     return txt + xml if txt and xml else []
@@ -152,7 +152,7 @@ def xu_workbooks(root: str = XU_ROOT) -> list[str]:
     return external_files(root, "Datasets/AB*/*.xlsx")
 
 
-# the Kiel BIDS-motion recording through import -> angles -> segment (issue 10, section 2; rules in
+# the Kiel BIDS-motion recording through import -> angles -> segment (rules in
 # workflow/rules/kiel.smk, present only when the dataset is in data/external)
 #: the OMC recording's three files below KIEL_ROOT
 KIEL_OMC_GLOB = "motion_systemvalidation/sub-pp003/motion/sub-pp003_task-obstacleHigh_tracksys-omc_*"

@@ -1,4 +1,4 @@
-# Real-time simulations (rate, noise), headline table, report (issue 5; paper section IV, METHOD 7-8).
+# Real-time simulations (rate, noise), headline table, report (paper section IV, METHOD 7-8).
 # Simulation rules take only rate/noise/phase (+ seed) params; plotting rules take only plot params, so a
 # plotting change reruns plotting rules alone and a noise.* change reruns the noise rules and what reads them.
 

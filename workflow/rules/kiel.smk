@@ -1,5 +1,5 @@
 # The Kiel BIDS-motion recording (sub-pp003, obstacleHigh) through import -> angles -> segment, mocap only,
-# and a Fig. 3-style plot of its trailing swing (issue 10, section 2). Built only when the dataset is in
+# and a Fig. 3-style plot of its trailing swing. Built only when the dataset is in
 # data/external/ (`obstacle-phase datasets fetch kiel2021-obstacle-bids --from ../shared/datasets/...`), so
 # `all` still runs offline on a fresh clone without it.
 

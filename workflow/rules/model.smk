@@ -1,4 +1,4 @@
-# Prediction network, genetic architecture search, training, prediction, evaluation (issue 4).
+# Prediction network, genetic architecture search, training, prediction, evaluation.
 # dataset -> ga_search (history, best genome) -> train (one job per model seed) -> predict (test trials)
 # -> evaluate (angle table) and fig5; ga_history plots the search. The test trials are never seen before
 # predict. Named targets: fig5, ga, angle_table.

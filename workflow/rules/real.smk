@@ -1,4 +1,4 @@
-# Real crossings (issue 10 section 2): the estimator and the baselines on public datasets fetched into
+# Real crossings: the estimator and the baselines on public datasets fetched into
 # data/external/<name>/ (`obstacle-phase datasets fetch NAME --from DIR`). Presence is decided here, at parse
 # time: `all` builds these targets only when the data are there, so a fresh clone still runs offline; the
 # named target `real` asks for them and says what to fetch when they are missing.
@@ -23,8 +23,8 @@ REAL_AWINDA_FIELDS += ["reference_length", "methods", "tolerance", "latency_mode
 REAL_AWINDA_FIELDS += ["fixed_latency_s"]
 
 
-# what `real` builds: every real-data output whose dataset is present (helper realism's rule is defined when
-# the Xu workbooks are)
+# what `real` builds: every real-data output whose dataset is present (the realism rule is defined when the
+# Xu workbooks are)
 REAL_TARGETS = (REAL_XU_TARGETS if XU_BOOKS else []) + (
     REAL_AWINDA_TARGETS if AWINDA_FILES else []
 )
@@ -127,7 +127,7 @@ rule real_imu:
 
 rule real:
     input:
-        # helper dsio's Kiel figure (workflow/rules/kiel.smk, included later) when its data are present
+        # the Kiel figure (workflow/rules/kiel.smk, included later) when its data are present
         lambda wc: need_external(
             REAL_TARGETS + globals().get("KIEL_TARGETS", []),
             "xu2025-cross-obstacle",

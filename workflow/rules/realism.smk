@@ -1,4 +1,4 @@
-# Realism of the synthetic crossings against the real Xu 2025 ones (issue 10, section 3). Built only when
+# Realism of the synthetic crossings against the real Xu 2025 ones. Built only when
 # the dataset is present in data/external/ (`obstacle-phase datasets fetch xu2025-cross-obstacle`), so
 # `all` still runs on a fresh clone without it.
 

@@ -32,7 +32,7 @@ def main(run):
     awinda, kiel = [str(f) for f in run.input.awinda], [str(f) for f in run.input.kiel]
     timing = (synthetic_timing(synth_cfg, subjects, SYNTH_TRIALS_PER_SUBJECT, seed=run.seed)
               if awinda or kiel else None)
-    if awinda:  # swing durations against the Awinda laps' (issue 10, section 3), when that dataset is present
+    if awinda:  # swing durations against the Awinda laps', when that dataset is present
         from obstacle_phase.io.awinda import load_awinda_session, sagittal_angles
         from obstacle_phase.sim.config import RealConfig
 

@@ -1,4 +1,4 @@
-"""The continuous-gait obstacle-crossing controller (issue 13): NumPy and numba at run time, no torch.
+"""The continuous-gait obstacle-crossing controller: NumPy and numba at run time, no torch.
 
 ::
 

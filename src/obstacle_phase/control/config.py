@@ -1,4 +1,4 @@
-"""Configuration of the continuous-gait obstacle-crossing controller (issue 13 section 1). NumPy only.
+"""Configuration of the continuous-gait obstacle-crossing controller. NumPy only.
 
 Every number carries its unit in its name. ``ControllerConfig()`` holds defaults for the synthetic data's
 scale (leg ~850-900 mm, crossing swings 0.6-0.9 s); a user sets at least ``leg_length_mm`` and the trigger.

@@ -1,4 +1,4 @@
-"""The continuous-gait obstacle-crossing controller: a finite-state machine fed sample by sample (issue 13).
+"""The continuous-gait obstacle-crossing controller: a finite-state machine fed sample by sample.
 
 ``CrossingController(predictor, config).step(t_s, thigh_deg, ankle_height_mm, crossing_flag=False,
 knee_deg=None) -> Command``. One call per control period; it never raises on a sample.

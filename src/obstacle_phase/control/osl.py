@@ -1,4 +1,4 @@
-"""Open-Source Leg adapter: the crossing controller in opensourceleg's ``SoftRealtimeLoop`` (issue 13 section 2).
+"""Open-Source Leg adapter: the crossing controller in opensourceleg's ``SoftRealtimeLoop``.
 
 ``pip install -e ".[osl,onnx,workflow]"`` (opensourceleg 3.5 with its Dephy actuator support; it pins numpy<2, so
 install it in an environment of its own; with the ONNX model nothing needs torch at run time; ``workflow`` reads

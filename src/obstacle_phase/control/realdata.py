@@ -1,6 +1,6 @@
-"""The controller over real continuous walks: the Awinda laps (issue 13 section 1, helper dsio's loader).
+"""The controller over real continuous walks: the Awinda laps.
 
-:func:`awinda_inputs` turns one MT Manager session (8 Xsens MTw2 at 40 Hz: thighs, shanks, feet, pelvis, torso)
+:func:`awinda_inputs` turns one MT Manager recording (8 Xsens MTw2 at 40 Hz: thighs, shanks, feet, pelvis, torso)
 into the controller's inputs for a chosen prosthetic side: that side's thigh and knee
 (:func:`obstacle_phase.io.awinda.sagittal_angles`) and the other (sound) foot's height, by strapdown
 integration of its IMU's vertical free acceleration (the sensor's acceleration rotated into ENU by its
@@ -29,7 +29,7 @@ G_MPS2 = 9.80665
 def awinda_inputs(folder: Path | str, mapping_xml: Path | str, prosthetic: str = "left",
                   gyro_threshold_radps: float = 1.0, acc_threshold_mps2: float = 2.0, window_s: float = 0.15,
                   min_stance_s: float = 0.05) -> dict:
-    """``{t_s, thigh_deg, knee_deg, ankle_height_mm, rate_hz}`` of one session, the sound side = the other."""
+    """``{t_s, thigh_deg, knee_deg, ankle_height_mm, rate_hz}`` of one recording, the sound side = the other."""
     from scipy.spatial.transform import Rotation
 
     from obstacle_phase.errors import DataError
@@ -41,7 +41,7 @@ def awinda_inputs(folder: Path | str, mapping_xml: Path | str, prosthetic: str =
     sound = "right" if prosthetic == "left" else "left"
     session = load_awinda_session(folder, mapping_xml)
     if f"{sound}_foot" not in session:
-        raise DataError(f"{folder}: no {sound}_foot sensor in the session; expected it for the sound ankle height")
+        raise DataError(f"{folder}: no {sound}_foot sensor in the recording; expected it for the sound ankle height")
     angles = sagittal_angles(session)
     foot = session[f"{sound}_foot"]
     acc_enu = Rotation.from_quat(np.asarray(foot.quat_wxyz)[:, [1, 2, 3, 0]]).apply(np.asarray(foot.acc_mps2))
@@ -93,7 +93,7 @@ def walking_passes(folder: Path | str, mapping_xml: Path | str, min_pass_s: floa
 
     session = load_awinda_session(folder, mapping_xml)
     if "pelvis" not in session:
-        raise DataError(f"{folder}: no pelvis sensor in the session; expected it for the walking direction")
+        raise DataError(f"{folder}: no pelvis sensor in the recording; expected it for the walking direction")
     p = session["pelvis"]
     t = np.asarray(p.t_s, float)
     rot = Rotation.from_quat(np.asarray(p.quat_wxyz)[:, [1, 2, 3, 0]])

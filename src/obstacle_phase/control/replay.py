@@ -1,4 +1,4 @@
-"""A recording through the controller, written as MCAP beside the recording's own channels (issue 13 section 4).
+"""A recording through the controller, written as MCAP beside the recording's own channels.
 
 ``replay_recording("trial.mcap", predictor, "replay.mcap")`` reads the recording, derives the controller's
 inputs exactly as the workflow does (:func:`obstacle_phase.kinematics.trial_angles`: trailing thigh and knee

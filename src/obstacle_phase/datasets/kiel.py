@@ -182,7 +182,7 @@ def segment_kiel(angles_path: str | os.PathLike, trials_path: str | os.PathLike,
     return seg
 
 
-# ------------------------------------------------------------------ feet and pelvis over the obstacle (issue 10)
+# ------------------------------------------------------------------ feet and pelvis over the obstacle
 #: a foot is flat on the floor where its heel and toe markers both move slower than this, mm/s
 FLAT_FOOT_SPEED_MM_S = 50.0
 

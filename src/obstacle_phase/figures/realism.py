@@ -1,4 +1,4 @@
-"""Synthetic crossing swings beside the real ones (issue 10, section 3; no paper figure: a check of the data
+"""Synthetic crossing swings beside the real ones (no paper figure: a check of the data
 every paper figure here rests on)."""
 
 from __future__ import annotations

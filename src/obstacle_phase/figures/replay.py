@@ -1,4 +1,4 @@
-"""Figure of a controller replay: the recording's signals and every decision on one time axis (issue 13).
+"""Figure of a controller replay: the recording's signals and every decision on one time axis.
 
 Plotting only: it takes the inputs and the controller's commands already computed by
 :func:`obstacle_phase.control.replay.replay_recording`. For readers without Foxglove.

@@ -246,11 +246,11 @@ def angular_velocity_radps(quat_wxyz: np.ndarray, t_s: np.ndarray) -> np.ndarray
 def _common_grid(session: dict[str, AwindaStream], segments: list[str]) -> tuple[np.ndarray, float]:
     rates = {session[s].rate_hz for s in segments}
     if len(rates) != 1:
-        raise RecordingError(f"session: rate_hz: expected one rate for {segments}, got {sorted(rates)}")
+        raise RecordingError(f"recording: rate_hz: expected one rate for {segments}, got {sorted(rates)}")
     start = max(int(session[s].packet_counter[0]) for s in segments)
     stop = min(int(session[s].packet_counter[-1]) for s in segments)
     if stop - start < 2:
-        raise RecordingError(f"session: packet_counter: expected overlapping packets for {segments}, got "
+        raise RecordingError(f"recording: packet_counter: expected overlapping packets for {segments}, got "
                              f"{start}..{stop}")
     return np.arange(start, stop + 1), rates.pop()
 
@@ -280,7 +280,7 @@ def _segment_angle(quat_wxyz: np.ndarray, axis_s: np.ndarray, up_s: np.ndarray) 
 
 
 def sagittal_angles(session: dict[str, AwindaStream], static_s: float = 1.0) -> pd.DataFrame:
-    """Thigh, shank and knee sagittal angles of both legs on the session's common packet grid.
+    """Thigh, shank and knee sagittal angles of both legs on the recording's common packet grid.
 
     Returns a DataFrame with ``t_s`` (s from the first common packet), ``packet_counter``,
     ``{left,right}_thigh_deg``, ``{left,right}_shank_deg`` (segment from the standing vertical, flexion
@@ -292,7 +292,7 @@ def sagittal_angles(session: dict[str, AwindaStream], static_s: float = 1.0) -> 
     segs = [f"{side}_{seg}" for side in ("left", "right") for seg in ("thigh", "shank")]
     missing = [s for s in segs if s not in session]
     if missing:
-        raise RecordingError(f"session: segment {missing[0]}: missing (expected sensors on "
+        raise RecordingError(f"recording: segment {missing[0]}: missing (expected sensors on "
                              f"{', '.join(segs)}; have {', '.join(sorted(session))})")
     grid, rate = _common_grid(session, segs)
     t_s = (grid - grid[0]) / rate
@@ -313,7 +313,7 @@ def sagittal_angles(session: dict[str, AwindaStream], static_s: float = 1.0) -> 
             up = _rotations(quats[name][window]).inv().apply([0.0, 0.0, 1.0]).mean(axis=0)
             up = up - (up @ axis) * axis
             if np.linalg.norm(up) < 1e-6:
-                raise RecordingError(f"session: segment {name}: expected a long axis away from the flexion "
+                raise RecordingError(f"recording: segment {name}: expected a long axis away from the flexion "
                                      "axis during the standing window")
             axes[seg], ups[seg] = axis, up / np.linalg.norm(up)
         thigh = _segment_angle(quats[f"{side}_thigh"], axes["thigh"], ups["thigh"])

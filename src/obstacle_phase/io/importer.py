@@ -1,4 +1,4 @@
-"""Real exports -> one trial recording (``obstacle-phase import``; issue 2 section 4).
+"""Real exports -> one trial recording (``obstacle-phase import``).
 
 A mocap file (``.trc`` or ``.c3d``), an Xsens MT Manager export of the right-ankle IMU and the trial's
 metadata (subject from a ``subjects.csv``, obstacle size in mm, lead limb, IMU clock offset) become one

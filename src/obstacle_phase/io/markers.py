@@ -1,7 +1,7 @@
 """What the mocap importers (``trc.py``, ``c3d.py``) share: lab names -> canonical markers, units, vertical axis.
 
-The vertical axis of a lab frame is not fixed (OpenSim files are y-up, Cortex setups often z-up;
-/work/shared/FORMATS.md), so it is detected from the data: the axis along which the pelvis (iliac) markers sit
+The vertical axis of a lab frame is not fixed (OpenSim files are y-up, Cortex setups often
+z-up), so it is detected from the data: the axis along which the pelvis (iliac) markers sit
 highest and vary least (see :func:`detect_vertical_axis`).
 """
 

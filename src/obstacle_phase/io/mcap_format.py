@@ -1,4 +1,4 @@
-"""One trial recording <-> one MCAP file (issue 2 section 2, METHOD section 1).
+"""One trial recording <-> one MCAP file (METHOD section 1).
 
 Layout (``schema_version`` :data:`~obstacle_phase.io.recording.SCHEMA_VERSION`): every channel uses the
 ``json`` message encoding with a ``jsonschema`` schema (JSON Schema draft 2020-12 text), so Foxglove and any

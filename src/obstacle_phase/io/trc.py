@@ -1,6 +1,6 @@
 """Motion Analysis Cortex / OpenSim ``.trc`` (Track Row Column) marker files.
 
-Layout and quirks (/work/shared/FORMATS.md)::
+Layout and quirks::
 
     PathFileType  4  (X/Y/Z)  <file name>
     DataRate  CameraRate  NumFrames  NumMarkers  Units  OrigDataRate  OrigDataStartFrame  OrigNumFrames

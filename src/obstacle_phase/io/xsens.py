@@ -1,4 +1,4 @@
-"""Xsens MT Manager text / CSV exports (MTw, MTi, older MTx) -> IMU samples (/work/shared/FORMATS.md).
+"""Xsens MT Manager text / CSV exports (MTw, MTi, older MTx) -> IMU samples.
 
 Header lines start with ``//``; the rate is on ``// Update Rate: 100.0Hz`` (newer) or ``// Sample rate:
 120.0Hz`` (older). Then one header row, tab or comma separated (detected), lines possibly ending with a

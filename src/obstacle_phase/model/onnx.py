@@ -1,4 +1,4 @@
-"""The prediction network without torch: export to ONNX, predict through onnxruntime (issue 13 section 3).
+"""The prediction network without torch: export to ONNX, predict through onnxruntime.
 
 ``export_onnx("results/model/seed0/model.pt", "model.onnx")`` (needs torch and ``onnx``, the ``[onnx]``
 extra) writes one self-contained file: the graph takes the raw inputs in physical units (the training-set
@@ -23,11 +23,10 @@ to a temporary name first and renamed).
 or ``Predictor.load("model.onnx")`` (which dispatches on the suffix) give the same ``predict(ankle_height_mm,
 pre_thigh_deg, leg_length_mm, onset_knee_deg=None) -> (thigh_deg, knee_deg)`` as the torch predictor, with the
 same input checks (:func:`obstacle_phase.model.data.prepare_inputs`). One crossing per call (the controller's
-call) runs on a second session of the same file with the batch axis fixed to 1 and its inputs and output bound
-to the preallocated buffers of :class:`~obstacle_phase.model.single.OneCrossing` (``run_with_iobinding``; the
-checks write the inputs straight into them, as for the torch predictor); batches run on the dynamic-batch
-session. Where the time of
-a call goes, and the speedup over torch: docs/control_measurements.md.
+call) runs on a second onnxruntime ``InferenceSession`` of the same file with the batch axis fixed to 1 and
+its inputs and output bound to the preallocated buffers of :class:`~obstacle_phase.model.single.OneCrossing`
+(``run_with_iobinding``; the checks write the inputs straight into them, as for the torch predictor); batches
+run on the dynamic-batch ``InferenceSession``. Where the time of a call goes, and the speedup over torch: docs/control_measurements.md.
 
 Exporter: torch 2.13's TorchScript-based exporter (``torch.onnx.export(..., dynamo=False)``, opset 17) exports
 every genome layer type (dense, conv, GRU, LSTM, self-attention and the attention output stage) offline; the
@@ -142,8 +141,8 @@ def export_onnx(model_path: Path | str, out_path: Path | str, tolerance_deg: flo
 
 
 def _session(path: Path, threads: int = 1, batch_one: bool = False):
-    """An onnxruntime session on ``threads`` intra-op threads (one inter-op thread, sequential execution, every
-    graph optimisation). ``batch_one``: the batch axis ``n`` fixed to 1, so the shape arithmetic of the dynamic
+    """An onnxruntime ``InferenceSession`` on ``threads`` intra-op threads (one inter-op thread, sequential
+    execution, every graph optimisation). ``batch_one``: the batch axis ``n`` fixed to 1, so the shape arithmetic of the dynamic
     axis (about a third of the exported graph's nodes) folds into constants at load time."""
     import onnxruntime as ort
 
@@ -180,11 +179,12 @@ class OnnxPredictor:
         self.model_cfg = dict(model_cfg)
         self.meta = dict(meta)
         self.path = path
-        self._one = None  # the batch-of-one session and its bound buffers (the controller's call): load() binds it
+        # the batch-of-one InferenceSession and its bound buffers (the controller's call): load() binds it
+        self._one = None
 
     def _bind_one(self, threads: int) -> None:
-        """The session for one crossing per call: batch axis fixed to 1, inputs and output bound once to the
-        preallocated buffers of a :class:`~obstacle_phase.model.single.OneCrossing` (``run_with_iobinding``: no
+        """The ``InferenceSession`` for one crossing per call: batch axis fixed to 1, inputs and output bound once
+        to the preallocated buffers of a :class:`~obstacle_phase.model.single.OneCrossing` (``run_with_iobinding``: no
         feed dict, no output allocation per call; the checks write the inputs straight into the bound
         buffers)."""
         sess = _session(self.path, threads, batch_one=True)

@@ -118,7 +118,7 @@ class PhaseConfig:
                            "search", ge=0.0, le=100.0)
     sy_min_step: float = param(0.02, doc="heuristic: the finest s_y step while tracking (0.02 = sy_track_step: "
                                "the compass runs one level; a second one at 0.01 cost 30 % more DTW passes per "
-                               "update for no accuracy on the default trials, issue 3's latency goal)", gt=0.0,
+                               "update for no accuracy on the default trials, against the 150 Hz latency goal)", gt=0.0,
                                le=100.0)
     sy_scan_points: int = param(4, doc="heuristic: s_y values of the global scan run on every update after the "
                                 "first ones (0: none)", ge=0, le=_MAX_N)

@@ -477,7 +477,7 @@ class PhaseEstimator:
         mk = self.reference_knee_deg.size
         cols = l1 + m
         # the search's constant arguments, converted once (per update, attribute look-ups and float() calls on
-        # the config cost more than a DTW pass; issue 3's latency goal)
+        # the config cost more than a DTW pass, against the 150 Hz latency goal)
         self._cost_mode = int(_COST_CODES[c.local_cost])
         self._norm = int(_NORM_CODES[c.normalisation])
         ty_search = c.ty_mode == "search"

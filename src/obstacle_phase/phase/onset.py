@@ -33,10 +33,9 @@ The swing starts at the sample where the smoothed level made its last new minimu
 ``min_v`` hold its time and raw value); the detection delay only costs the updates until confirmation, never
 a shifted start.
 
-Measured (sim library, default test trials, reference = true thigh, fixed latency, estimator of commit
-c716c04): phase accuracy at 25 / 50 / 150 Hz 79.9 / 96.9 / 100 % with the sample-count rule, 88.5 / 100 / 100 %
-with this one; progress RMSE at 150 Hz for sigma 0.5 / 1 / 2 / 3 deg (3 noise seeds) 1.42 / 1.82 / 4.55 /
-6.79 % before, 1.33 / 1.95 / 3.36 / 5.79 % after. The rest of the 25 Hz error is the match on a CS of 3-5
+Measured (sim library, default test trials, reference = true thigh, fixed latency): phase accuracy at 25 /
+50 / 150 Hz 79.9 / 96.9 / 100 % with the sample-count rule, 88.5 / 100 / 100 % with this one; progress
+RMSE at 150 Hz for sigma 0.5 / 1 / 2 / 3 deg (3 noise seeds) 1.42 / 1.82 / 4.55 / 6.79 % before, 1.33 / 1.95 / 3.36 / 5.79 % after. The rest of the 25 Hz error is the match on a CS of 3-5
 samples (updates 3-5 of the swing), not the onset.
 
 Every method is O(1) per sample, allocates nothing and never raises or returns NaN, whatever it is fed

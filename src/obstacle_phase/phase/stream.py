@@ -6,7 +6,7 @@ rejected (the estimator holds its last good estimate and reports why) or starts 
 forgets its swing, as after ``reset()``, and uses the sample as the first of the new stream). The paper's
 estimator, the baselines and the tracker all call it, so every method rejects the same samples.
 
-Timestamps (issue 11: one far-future timestamp used to be accepted, end the swing, and from then on every real
+Timestamps (one far-future timestamp used to be accepted, end the swing, and from then on every real
 sample was "time not increasing": the knee command froze until ``reset()``):
 
 - a sample ``dt`` after the last accepted one with ``0 < dt <= max_forward_gap_s`` is used;

@@ -1,5 +1,5 @@
 """Progress tracker: the reference trajectory as the measurement model of a grid filter over progress, rate and
-amplitude (issue 11; METHOD section 9). ``phase.method=tracker``.
+amplitude (METHOD section 9). ``phase.method=tracker``.
 
 Method
 ------

@@ -19,7 +19,7 @@ from obstacle_phase.config_base import check, param, validate
 
 
 class Method(enum.StrEnum):
-    """The estimator, the tracker (issue 11) and the paper's unmeasured baselines (METHOD section 7), by the
+    """The estimator, the tracker and the paper's unmeasured baselines (METHOD section 7), by the
     names the tables use."""
 
     estimator = "estimator"
@@ -115,7 +115,7 @@ class NoiseConfig:
 
 @dataclass
 class RealConfig:
-    """The real-crossing experiments (issue 10 section 2): Xu 2025 swings put on a clock, Awinda laps.
+    """The real-crossing experiments: Xu 2025 swings put on a clock, Awinda laps.
 
     Sources of the numbers (see :mod:`obstacle_phase.sim.real` for the full reasoning):
 
@@ -173,7 +173,7 @@ class RealConfig:
     latency_mode: LatencyMode = param(LatencyMode.fixed, doc="latency as in the rate simulation (measured: the "
                                       "paper's method; fixed: fixed_latency_s per update). Fixed by default, as "
                                       "the noise sweep: on a loaded machine the measured mode let the load skip "
-                                      "up to 10 % of the estimator's 150 Hz samples (measured at 1938d22, load "
+                                      "up to 10 % of the estimator's 150 Hz samples (load "
                                       "7.6 on 2 cores), so the table would depend on what else ran; the "
                                       "measured latency is still recorded")
     fixed_latency_s: float = param(0.0005, doc="latency of every update when latency_mode=fixed, seconds",

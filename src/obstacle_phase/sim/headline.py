@@ -255,7 +255,7 @@ def headline_table(angle_acc: pd.DataFrame, rate_acc: pd.DataFrame, sweep: pd.Da
     no_effect, within = noise_claims(sweep, noise_cfg, paper_cfg)
     rows = [*angle_claims(angle_acc, paper_cfg), rate_claim(rate_acc, rate_cfg, paper_cfg), *on_real["rate"],
             no_effect, *on_real["no_effect"], within, *on_real["rmse"]]
-    # the reproduction rows above are the paper's estimator; the tracker (issue 11) gets the same claims beside
+    # the reproduction rows above are the paper's estimator; the tracker gets the same claims beside
     if (rate_acc["method"] == "tracker").any() and (sweep["method"] == "tracker").any():
         extra = [rate_claim(rate_acc, rate_cfg, paper_cfg, "tracker"),
                  *noise_claims(sweep, noise_cfg, paper_cfg, "tracker")]

@@ -1,4 +1,4 @@
-"""Gait-progress estimation on real obstacle crossings (issue 10 section 2): the Xu 2025 swings and the Awinda laps.
+"""Gait-progress estimation on real obstacle crossings: the Xu 2025 swings and the Awinda laps.
 
 Xu 2025 (``obstacle_phase.datasets.xu.load_xu_swings``): each crossing trial of heights ``real.heights_mm``
 is one gait cycle of 101 time-normalised points (heel strike to heel strike) of the crossing limb's hip, knee
@@ -388,7 +388,7 @@ def gather_chunks(parts: list[pd.DataFrame], cfg) -> pd.DataFrame:
 
 @dataclass
 class AwindaCrossing:
-    """One crossing swing found in an Awinda session (times in s on the session's clock)."""
+    """One crossing swing found in an Awinda recording (times in s on the recording's clock)."""
 
     leg: str
     role: str

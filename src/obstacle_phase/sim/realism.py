@@ -1,4 +1,4 @@
-"""How closely the synthetic crossing swings resemble real ones (issue 10, section 3).
+"""How closely the synthetic crossing swings resemble real ones.
 
 Real population: the Xu 2025 crossings (:func:`obstacle_phase.datasets.xu.load_xu_swings`) at each obstacle
 height, both limbs pooled. Xu does not say which limb led, its knee-peak timing does not separate two
