@@ -15,6 +15,11 @@ compare the files::
 
 The last line printed is ``phase_estimates updates=<k> sha256=<digest>``. ``--method tracker`` does the same for
 :class:`obstacle_phase.phase.tracker.ProgressTracker` (the configurations that concern it: not the DTW settings).
+
+The default trials follow the generator, so their digest changes whenever the generator does. ``--trials FILE``
+streams the trials stored in FILE instead (``--write-trials FILE`` stores the first ``--n-trials`` default test
+trials there); ``tests/phase/test_estimates_digest.py`` pins the digest of both methods on the stored trials
+``tests/fixtures/phase_digest_trials.npz``, so that a kernel change that alters an estimate fails the tests.
 """
 
 from __future__ import annotations
@@ -24,6 +29,9 @@ import hashlib
 import sys
 
 import numpy as np
+
+#: one trial's inputs: trial id, reference thigh and knee (deg), stream times (s) and thigh samples (deg)
+_KEYS = ("ref_thigh_deg", "ref_knee_deg", "t_s", "thigh_deg")
 
 
 def _field(v) -> str:
@@ -48,14 +56,8 @@ def configurations():
     ]
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("out", help="text file: one line per update with every Estimate field")
-    ap.add_argument("--method", choices=("paper", "tracker"), default="paper")
-    args = ap.parse_args(argv)
-
-    from obstacle_phase.phase import PhaseConfig, PhaseEstimator
-    from obstacle_phase.phase.tracker import ProgressTracker
+def default_trials(n_trials: int | None = None) -> list[tuple]:
+    """The default test trials as (trial id, reference thigh, reference knee, 150 Hz times, thigh samples)."""
     from obstacle_phase.pipeline import default_data
     from obstacle_phase.segmentation import swing_stream
 
@@ -68,27 +70,70 @@ def main(argv=None) -> int:
         i = index[row["trial_id"]]
         trials.append((str(row["trial_id"]), ds.thigh_deg[i].astype(float), ds.knee_deg[i].astype(float), t,
                        np.interp(t, sw.t_s, sw.thigh_deg)))
+    return trials[:n_trials]
+
+
+def write_trials(path, trials) -> None:
+    """Store ``trials`` (as :func:`default_trials` gives them) in one ``.npz`` file, float64 bit for bit."""
+    arrays = {"trial_id": np.array([tr[0] for tr in trials])}
+    for j, tr in enumerate(trials):
+        for key, a in zip(_KEYS, tr[1:]):
+            arrays[f"{j}/{key}"] = np.asarray(a, dtype=np.float64)
+    np.savez_compressed(path, **arrays)
+
+
+def read_trials(path) -> list[tuple]:
+    """The trials :func:`write_trials` stored in ``path``."""
+    with np.load(path, allow_pickle=False) as z:
+        ids = [str(x) for x in z["trial_id"]]
+        return [(tid, *(z[f"{j}/{key}"] for key in _KEYS)) for j, tid in enumerate(ids)]
+
+
+def estimates_digest(trials, method: str = "paper", out=None) -> tuple[int, str]:
+    """Stream ``trials`` through ``method`` (``paper`` or ``tracker``) under every one of
+    :func:`configurations` that concerns it; returns (updates, sha256 of the lines). ``out``: an open text
+    file that gets every line."""
+    from obstacle_phase.phase import PhaseConfig, PhaseEstimator
+    from obstacle_phase.phase.tracker import ProgressTracker
+
+    make = PhaseEstimator if method == "paper" else ProgressTracker
     h = hashlib.sha256()
     k = 0
+    for name, kw, sigma, n_trials, tracker_too in configurations():
+        if method == "tracker" and not tracker_too:
+            continue  # DTW settings: they do not concern the tracker
+        cfg = PhaseConfig(**kw)
+        rng = np.random.default_rng(20261216)
+        for tid, rt, rk, t, y in trials[:n_trials]:
+            yy = y + rng.normal(0.0, sigma, y.size) if sigma > 0 else y
+            est = make(reference_thigh_deg=rt, reference_knee_deg=rk, config=cfg)
+            for a, b in zip(t, yy):
+                e = est.update(float(a), float(b))
+                line = f"{name} {tid} {float(a).hex()} " + " ".join(
+                    f"{fld}={_field(getattr(e, fld))}" for fld in e._fields) + "\n"
+                if out is not None:
+                    out.write(line)
+                h.update(line.encode())
+                k += 1
+        print(f"{name}: done", flush=True)
+    return k, h.hexdigest()
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("out", help="text file: one line per update with every Estimate field")
+    ap.add_argument("--method", choices=("paper", "tracker"), default="paper")
+    ap.add_argument("--trials", help="stream the trials stored in this .npz file instead of the default ones")
+    ap.add_argument("--write-trials", help="store the first --n-trials default test trials in this .npz file")
+    ap.add_argument("--n-trials", type=int, default=None, help="default test trials to stream or store")
+    args = ap.parse_args(argv)
+
+    trials = read_trials(args.trials) if args.trials else default_trials(args.n_trials)
+    if args.write_trials:
+        write_trials(args.write_trials, trials)
     with open(args.out, "w") as f:
-        for name, kw, sigma, n_trials, tracker_too in configurations():
-            if args.method == "tracker" and not tracker_too:
-                continue  # DTW settings: they do not concern the tracker
-            cfg = PhaseConfig(**kw)
-            rng = np.random.default_rng(20261216)
-            for tid, rt, rk, t, y in trials[:n_trials]:
-                yy = y + rng.normal(0.0, sigma, y.size) if sigma > 0 else y
-                make = PhaseEstimator if args.method == "paper" else ProgressTracker
-                est = make(reference_thigh_deg=rt, reference_knee_deg=rk, config=cfg)
-                for a, b in zip(t, yy):
-                    e = est.update(float(a), float(b))
-                    line = f"{name} {tid} {float(a).hex()} " + " ".join(
-                        f"{fld}={_field(getattr(e, fld))}" for fld in e._fields) + "\n"
-                    f.write(line)
-                    h.update(line.encode())
-                    k += 1
-            print(f"{name}: done", flush=True)
-    print(f"phase_estimates updates={k} sha256={h.hexdigest()}")
+        k, digest = estimates_digest(trials, args.method, out=f)
+    print(f"phase_estimates updates={k} sha256={digest}")
     return 0
 
 
