@@ -223,7 +223,7 @@ def test_thigh_trigger_enters_every_crossing_mid_swing_from_the_prosthetic_thigh
     """trigger="thigh": the prosthetic thigh rising faster than trigger_thigh_rate_deg_s enters the crossing
     during that swing, with no flag and no sound-ankle trigger. On this synthetic walk the crossing swings rise
     at 307-331 deg/s, the level steps from standing at 55-216 deg/s: one of the four level steps (216 deg/s)
-    is entered too (the threshold was set on the real Awinda laps, docs/control_measurements.md)."""
+    is entered too (the threshold was set on the real Awinda laps, docs/notes/control_measurements.md)."""
     w, truths, ds = walk
     cmds = run(CrossingController(OraclePredictor(ds), ControllerConfig(trigger="thigh")), w)
     ent = entries(cmds)

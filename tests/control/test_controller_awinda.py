@@ -3,7 +3,7 @@ present (/work/shared/datasets or ../shared beside the clone); skipped cleanly o
 
 What is asserted: every stride of the prosthetic leg is tracked (a swing per thigh maximum), nothing faults and
 every command is finite; with the prosthetic leg's own "thigh" trigger, the hits, misses and false alarms per
-pass and leg of docs/control_measurements.md, and that its two thresholds separate the level from the crossing
+pass and leg of docs/notes/control_measurements.md, and that its two thresholds separate the level from the crossing
 strides of the pass they were set on (pass 2, 34-58 s, both legs; passes 1, 3, 4 held out). The sound-leg
 triggers ("both") are run and reported, not asserted: on these laps each crossing is one leg's high stride
 with level strides of the other leg around it, not the sound-leg-first pair they wait for.
@@ -54,7 +54,7 @@ def test_the_controller_tracks_every_stride_of_the_real_laps_and_reports_its_cro
 FOLDER = None if ROOT is None else ROOT / "Data" / "Awinda IMUs" / "Test 4"
 MAPPING = None if ROOT is None else ROOT / "Analysis" / "Setup" / "myIMUMappings.xml"
 
-#: (hits, misses, false alarms) per pass with trigger="thigh", measured (docs/control_measurements.md). Pass 2
+#: (hits, misses, false alarms) per pass with trigger="thigh", measured (docs/notes/control_measurements.md). Pass 2
 #: is the tuning pass; 1, 3, 4 are held out. Left misses: the two high leg lifts while standing at 3.6 and
 #: 5.9 s (pass 1) and the 45.1 deg bump at 72.6 s that follows the 70.7 s crossing (pass 3).
 THIGH_TABLE = {"left": {"1": (0, 2, 0), "2": (2, 0, 0), "3": (3, 1, 0), "4": (0, 0, 0)},

@@ -128,7 +128,7 @@ def test_crossing_toe_clearance_is_measured_on_the_toe_path(default_trials, role
     "issue 10, known gap: with the real trailing knee/thigh curves the sagittal model's trailing toe passes "
     "below the obstacle's top in 38 of the 48 default trials (min -244 mm, median -74 mm; 36 before the Kiel "
     "pelvic tilt and lead loading response): it passes the near edge at 0.23 of the swing, the Kiel toe at "
-    "0.35; what was measured and why none landed: docs/realism.md, 'Toe clearance'"))
+    "0.35; what was measured and why none landed: docs/notes/realism.md, 'Toe clearance'"))
 def test_trailing_toe_clears_the_obstacle_on_the_default_trials(default_trials):
     c = np.array([tr.params["trail_toe_clearance_mm"] for tr in default_trials])
     assert np.all(c > 0), np.sort(c)[:5]
@@ -139,7 +139,7 @@ def test_trailing_toe_clears_the_obstacle_on_the_default_trials(default_trials):
     "reaches the obstacle late; with the pelvis lag at the lead toe-off (lead thigh minimum at the real hip "
     "minimum) the lead toe passes below the obstacle's top in 23 of the 48 default trials (34 without; median "
     "+3 mm, was -74), in 22 of them lowest at the far edge, descending (obstacles 140-270 mm long), and the "
-    "malleolus enters the obstacle's side-view rectangle in 19 (33 without): docs/realism.md, 'Lead swing placement (fifth session)'"))
+    "malleolus enters the obstacle's side-view rectangle in 19 (33 without): docs/notes/realism.md, 'Lead swing placement (fifth session)'"))
 def test_lead_foot_clears_the_obstacle_on_the_default_trials(default_trials):
     c = np.array([tr.params["lead_toe_clearance_mm"] for tr in default_trials])
     m = np.array([tr.params["lead_malleolus_obstacle_mm"] for tr in default_trials])

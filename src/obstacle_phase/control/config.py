@@ -100,7 +100,7 @@ class ControllerConfig:
     trigger_thigh_rate_deg_s: float = param(199.0, doc="thigh trigger: a level swing whose thigh rises faster "
                                             "than this over the last trigger_thigh_rate_window_s is an obstacle "
                                             "crossing, deg/s. Set on the Awinda laps' second pass only (34-58 s, "
-                                            "both legs; the other passes held out, docs/control_measurements.md): "
+                                            "both legs; the other passes held out, docs/notes/control_measurements.md): "
                                             "its level strides rise at <= 166 deg/s, its crossing strides at >= "
                                             "232 deg/s; 199 is the middle", gt=0.0, le=1e4)
     trigger_thigh_rate_window_s: float = param(0.05, doc="the time base of that rate, s (two samples at 40 Hz, "
@@ -152,7 +152,7 @@ class ControllerConfig:
     #: the progress estimator's config (both the crossing estimator and the level-walking baseline). The
     #: crossing runs ``phase.method=tracker`` by default: the paper's DTW estimator (``method="paper"``) does
     #: not fit the 150 Hz budget (step p99 95 us against the tracker's 39 us, benchmarks/controller_latency.py)
-    #: and follows the knee less closely on the synthetic walk (docs/control_measurements.md)
+    #: and follows the knee less closely on the synthetic walk (docs/notes/control_measurements.md)
     phase: PhaseConfig = field(default_factory=lambda: PhaseConfig(method=EstimatorMethod.tracker))
 
     def __post_init__(self) -> None:

@@ -38,7 +38,7 @@ with the others: ``"flag_thigh"``, ``"ankle_thigh"``, ``"all"``) is the prosthet
 ``trigger_thigh_rate_deg_s`` or above ``trigger_thigh_deg`` becomes a crossing on that step (entered
 mid-swing: the estimator is built on the prediction and replayed the swing so far; the ankle window is the
 sound ankle's last lift). On the real Awinda laps each crossing is one leg's high stride with level strides
-of the other leg around it, which the sound-leg triggers cannot see (docs/control_measurements.md).
+of the other leg around it, which the sound-leg triggers cannot see (docs/notes/control_measurements.md).
 
 Run time: NumPy and numba only (the estimator's kernels), no torch: with an ONNX model
 (:class:`~obstacle_phase.model.onnx.OnnxPredictor`) the whole loop runs without torch. Per step it is O(1)
@@ -442,7 +442,7 @@ class CrossingController:
         self.state = CROSSING
         self._est = est  # the previous crossing's estimator is freed here, on the (amortised) entry step
         # the level-walking estimator is not fed during the crossing: reset it now, not on the crossing's
-        # last step (a reset on a cold cache costs tens of us there, measured: docs/control_measurements.md)
+        # last step (a reset on a cold cache costs tens of us there, measured: docs/notes/control_measurements.md)
         self._level.reset()
         self._swing_t0 = onset_t
         self._thigh_ref = thigh_ref
@@ -521,7 +521,7 @@ class CrossingController:
                  entry_us: float = 0.0) -> Command:
         # every value is already of its field's type (floats from _finite_or and float(); bools): the tuple is
         # built directly, without the keyword binding of Command(...), which was a fifth of a stance step's own
-        # time (measured: docs/control_measurements.md)
+        # time (measured: docs/notes/control_measurements.md)
         m = self._match if entered or self.state == CROSSING else _NO_MATCH
         armed = self._armed
         return _new_command(Command, (t, self.state, self._set_point, self._progress, valid, reason, armed != "",

@@ -26,7 +26,7 @@ same input checks (:func:`obstacle_phase.model.data.prepare_inputs`). One crossi
 call) runs on a second onnxruntime ``InferenceSession`` of the same file with the batch axis fixed to 1 and
 its inputs and output bound to the preallocated buffers of :class:`~obstacle_phase.model.single.OneCrossing`
 (``run_with_iobinding``; the checks write the inputs straight into them, as for the torch predictor); batches
-run on the dynamic-batch ``InferenceSession``. Where the time of a call goes, and the speedup over torch: docs/control_measurements.md.
+run on the dynamic-batch ``InferenceSession``. Where the time of a call goes, and the speedup over torch: docs/notes/control_measurements.md.
 
 Exporter: torch 2.13's TorchScript-based exporter (``torch.onnx.export(..., dynamo=False)``, opset 17) exports
 every genome layer type (dense, conv, GRU, LSTM, self-attention and the attention output stage) offline; the

@@ -2,7 +2,7 @@
 
 The general path (:func:`obstacle_phase.model.data.prepare_inputs`, then the backend, then
 :func:`~obstacle_phase.model.data.finish_prediction`) takes a batch of anything array-like and costs some twenty
-NumPy calls around the network (about 25 us per call, measured: docs/control_measurements.md), which on a small
+NumPy calls around the network (about 25 us per call, measured: docs/notes/control_measurements.md), which on a small
 network is as long as the network itself. :class:`OneCrossing` does the same for the call the controller makes
 (1-D float64 windows of the right lengths, a scalar leg length, a scalar or no onset knee) in two compiled
 passes: :meth:`OneCrossing.fill` checks every value (finite, inside the accepted range of

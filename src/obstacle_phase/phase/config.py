@@ -199,7 +199,7 @@ class PhaseConfig:
     method: EstimatorMethod = param(EstimatorMethod.paper, doc="paper (the paper's DTW feature match, "
                                     "PhaseEstimator) or tracker (obstacle_phase.phase.tracker)")
 
-    # --- the tracker (obstacle_phase.phase.tracker; docs/tracker.md for the measurements) ---
+    # --- the tracker (obstacle_phase.phase.tracker; docs/notes/tracker.md for the measurements) ---
     tracker_expected_swing_s: float = param(0.5, doc="expected swing duration when the caller gives none (the "
                                             "rate prior's centre), s", gt=0.0, le=60.0)
     tracker_progress_max: float = param(1.1, doc="progress grid: from 0 to this, in steps of "

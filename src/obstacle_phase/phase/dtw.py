@@ -44,7 +44,7 @@ from obstacle_phase.phase.simd_row import (
 NORM_PATH, NORM_SUM, NORM_NONE = 0, 1, 2
 #: local-cost codes: |x - y|, (x - y)**2, and |x - segment(y_j, y_j+1)| (distance to the piecewise-linear
 #: reference between sample j and j + 1, which removes the discretisation error of comparing two sequences
-#: sampled at different densities; see ``docs/estimator.md``)
+#: sampled at different densities; see ``docs/notes/estimator.md``)
 COST_ABS, COST_SQUARED, COST_SEGMENT = 0, 1, 2
 
 
@@ -291,7 +291,7 @@ def banded_open_end_lanes(cs, rs, l1, s_y, t_y, n_lanes, n_matched, band, end_lo
         denom = 1.0
     for q in range(n_lanes):
         fill_segments(rs, s_y[q], t_y[q], j_max, segment, seg, q)
-    # Speed (docs/estimator.md): the predecessors outside the previous row's band are read as +inf sentinels
+    # Speed (docs/notes/estimator.md): the predecessors outside the previous row's band are read as +inf sentinels
     # written into the row buffers (at lo - 1 and hi + 1 .. the next hi) instead of being range-checked per
     # cell; the local cost is branch-free (min/max) and computed in the recursion's own loop (one loop per row
     # and lane: with rows of 5-12 cells the loop's set-up, not the cells, was half the time); the squared cost
@@ -475,7 +475,7 @@ def banded_open_end_simd(cs, rs, l1, s_y, t_y, n_matched, n_lanes, band, end_lo,
     ``work``: :class:`SimdWork`; ``work.res[q]`` receives lane q's result. Returns lane 0's :class:`PassResult`.
 
     Cost: a row of the union for every lane at about the price of one lane's row (the union of nearby windows is
-    a little wider than one band); measured in docs/estimator.md, "Speed, fourth round"."""
+    a little wider than one band); measured in docs/notes/estimator.md, "Speed, fourth round"."""
     n_rows = cs.shape[0]
     m_cols = rs.shape[0]
     band_min, band_frac, warp_penalty, cost_mode, norm = band

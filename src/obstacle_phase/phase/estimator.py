@@ -18,7 +18,7 @@ Per update, once the swing has started (trailing thigh rising from its minimum):
 4. progress = (e - l1) / (m - 1) for the best end e (0-based), clipped to [0, 1] and, with ``monotone``, never
    below the previous update's; knee command = reference knee at ``round(progress (m_knee - 1))``.
 
-What each parameter does (fields of :class:`PhaseConfig`; why each value, by measurement: ``docs/estimator.md``)
+What each parameter does (fields of :class:`PhaseConfig`; why each value, by measurement: ``docs/notes/estimator.md``)
 --------------------------------------------------------------------------------------------------------
 - CS: ``n`` points (resampled by time); buffer of ``max_swing_samples`` raw samples (thinned when full).
 - Extension (step 2): ``l1`` samples; Case 1 ``sin_amplitude_deg``, ``sin_decay_k``, ``sin_num_cycles``;
@@ -189,7 +189,7 @@ def prepare_cs(t_buf, v_buf, k, n, l1, case, amplitude, decay_k, num_cycles, dec
 
 # ----------------------------------------------------------------------------- the compiled update
 # An in-swing update is one call of :func:`swing_core` (a Python-to-numba call costs ~0.1 us per array argument,
-# and the update's Python about as much as 3-4 DTW passes: docs/estimator.md). Its constants, its per-swing
+# and the update's Python about as much as 3-4 DTW passes: docs/notes/estimator.md). Its constants, its per-swing
 # state and every buffer live in one float64 array (the *arena*), carved into views by the offsets below;
 # only the kernel's int64 path lengths are a second array.
 (_M, _L1, _N, _CAP, _MK, _RECENT_Q, _AMP, _DK, _NCYC, _DC, _ALIGN_SAMPLES, _ALIGN_SKIP_FIRST, _TY_SHRINK, _TY_NONE,
@@ -667,6 +667,6 @@ class PhaseEstimator:
             return self._last._replace(valid=True, reason="no match", onset=True, swing_index=self._swing_index)
         p, knee, end, t_y, s_y, s_x, case, cost, evaluations = self._result.tolist()
         # every field given, in order: tuple.__new__ skips the NamedTuple's Python-level __new__ (0.14 us
-        # against 0.94, measured: docs/estimator.md)
+        # against 0.94, measured: docs/notes/estimator.md)
         return _new_tuple(Estimate, (p, knee, True, int(end), (t_y, s_y, s_x), EXTENSION_NAMES[int(case)], "", True,
                                      self._swing_index, cost, int(evaluations)))

@@ -85,7 +85,7 @@ SCRATCH_ROWS = 30
 
 def make_scratch() -> np.ndarray:
     """The searches' small work arrays in one preallocated (SCRATCH_ROWS, LANES) array (rows ``_S_*``), so that
-    an update allocates nothing (eight small allocations cost ~1.2 us per update, measured: docs/estimator.md)."""
+    an update allocates nothing (eight small allocations cost ~1.2 us per update, measured: docs/notes/estimator.md)."""
     return np.zeros((SCRATCH_ROWS, LANES))
 
 

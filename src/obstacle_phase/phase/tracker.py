@@ -56,7 +56,7 @@ minimum, the peak), where a single match cannot tell progress, are bridged by a 
 
 Same interface as :class:`obstacle_phase.phase.PhaseEstimator`: ``reset()``, ``update(t_s, thigh_deg) ->
 Estimate``, never raises, a bad sample (:class:`obstacle_phase.phase.stream.SampleGate`) holds the last good
-estimate. NumPy and numba only. The design measurements are in ``docs/tracker.md``.
+estimate. NumPy and numba only. The design measurements are in ``docs/notes/tracker.md``.
 """
 
 from __future__ import annotations
@@ -73,7 +73,7 @@ from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate, SwingBuf
 
 __all__ = ["ProgressTracker"]
 
-#: a hypothesis (cell or reservoir) whose posterior weight falls below this is dropped (docs/tracker.md: 1e-12
+#: a hypothesis (cell or reservoir) whose posterior weight falls below this is dropped (docs/notes/tracker.md: 1e-12
 #: to 1e-5 give the same tuning figures, 1e-4 starts to cost; 1e-5 visits a quarter of the cells 1e-12 does)
 _DROP = 1e-5
 #: the rate random walk's share per application (applied when the accumulated share reaches it)

@@ -458,7 +458,7 @@ def detect_awinda_crossings(angles: pd.DataFrame, cfg) -> list[AwindaCrossing]:
     one pass over an obstacle group (``pass_index``). On the Awinda laps (Test 4) every crossing leads: at each
     obstacle one leg steps high (thigh peak 60-79 deg, knee 81-92) and the other leg's next swing, 0.77-0.95 s
     later, is a level one (thigh peak 31-40 deg, knee 57-72: not a crossing by the thresholds above); the
-    Dot sensors' logged foot heights say the same (docs/realism.md, "Swing durations"). An earlier rule (the
+    Dot sensors' logged foot heights say the same (docs/notes/realism.md, "Swing durations"). An earlier rule (the
     leg lifting first in a pass leads, the other leg's crossings of the pass trail) called the second leg's
     high steps at later obstacles (2.1-4.3 s after the first leg's) trailing.
     """

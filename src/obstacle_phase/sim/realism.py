@@ -48,7 +48,7 @@ PEAK_SHARE_TOL = 0.03
 SD_RATIO_RANGE = (0.7, 1.4)
 #: synthetic trials per subject and height. With 12 (24 per height) the median knee peak of the synthetic
 #: sample had a sampling SD of about 1.8 deg (knee peak SD ~7 deg), a third of its 5 deg tolerance: at 225 mm
-#: it drew +5.8 deg where 120 trials per height give +1.1 (docs/realism.md). 60 (120 per height, the real
+#: it drew +5.8 deg where 120 trials per height give +1.1 (docs/notes/realism.md). 60 (120 per height, the real
 #: calibration sample is 225 per height) brings that SD below 1 deg.
 SYNTH_TRIALS_PER_SUBJECT = 60
 REAL_POPULATION = ("Xu 2025 crossings at this height, both limbs pooled, for both roles: chosen from the data, "
