@@ -17,7 +17,7 @@ REPO = Path(__file__).resolve().parents[1]
 SHARED = next((p for p in (REPO.parent / "shared" / "datasets", Path("/work/shared/datasets")) if p.is_dir()), None)
 
 
-def test_registry_lists_the_three_sets_pinned_with_hashes():
+def test_registry_lists_the_three_sets_pinned_with_hashes(monkeypatch, tmp_path):
     assert list(reg.DATASETS) == ["xu2025-cross-obstacle", "kiel2021-obstacle-bids", "awinda-obstacle-laps"]
     for name, spec in reg.DATASETS.items():
         assert re.fullmatch(r"[0-9a-f]{40}", spec.commit) and spec.upstream_url.startswith("https://github.com/")
@@ -25,7 +25,9 @@ def test_registry_lists_the_three_sets_pinned_with_hashes():
         assert spec.files and all(re.fullmatch(r"[0-9a-f]{64}", f.sha256) and f.size_bytes > 0
                                   for f in spec.files)
         assert len({f.path for f in spec.files}) == len(spec.files)
-        assert reg.dataset_root(name) == REPO / "data" / "external" / name
+    monkeypatch.chdir(tmp_path)  # the working directory's data/external, wherever the package is installed
+    for name in reg.DATASETS:
+        assert reg.dataset_root(name) == tmp_path / "data" / "external" / name
     assert "data/external/" in (REPO / ".gitignore").read_text().split()
     with pytest.raises(DataError, match="dataset 'nope': unknown"):
         reg.dataset_root("nope")
@@ -143,6 +145,27 @@ def test_cli_list_and_fetch(monkeypatch, tmp_path, capsys):
     assert re.search(r"^toy\s+present, verified \(2 files\)", capsys.readouterr().out, flags=re.MULTILINE)
     assert main(["datasets", "fetch", "--root", str(base)]) == 1
     assert "datasets fetch: NAME: missing" in capsys.readouterr().err
+
+
+def test_fetch_fills_the_working_directorys_workflow_not_the_installed_package(monkeypatch, tmp_path, capsys):
+    """Run from a copy of the workflow (or with --root COPY), a fetch lands in the copy's data/external."""
+    _, mirror = _fake_dataset(monkeypatch, tmp_path)
+    installed = REPO / "data" / "external" / "toy"
+    assert not installed.exists()
+    copy = tmp_path / "copy"
+    copy.mkdir()
+    monkeypatch.chdir(copy)
+    assert main(["datasets", "fetch", "toy", "--from", str(mirror)]) == 0
+    assert capsys.readouterr().out.strip() == f"{copy / 'data' / 'external' / 'toy'}: present, verified (2 files)"
+    other = tmp_path / "other copy"
+    other.mkdir()
+    assert main(["--root", str(other), "datasets", "fetch", "toy", "--from", str(mirror)]) == 0
+    assert reg.verify("toy", other / "data" / "external" / "toy").verified and Path.cwd() == copy
+    assert main(["--root", str(other), "datasets", "list"]) == 0
+    assert re.search(r"^toy\s+present, verified", capsys.readouterr().out, flags=re.MULTILINE)
+    assert not installed.exists()
+    assert main(["--root", str(tmp_path / "nowhere"), "datasets", "list"]) == 1
+    assert "--root" in capsys.readouterr().err
 
 
 @pytest.mark.skipif(SHARED is None, reason="no ../shared/datasets mirror")

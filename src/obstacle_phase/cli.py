@@ -5,6 +5,10 @@ arguments to an :class:`argparse.ArgumentParser`, and a function running it (``a
 one, write the two functions and add an entry to the table; keep heavy imports (torch, snakemake, pandas)
 inside the run function so that ``obstacle-phase --help`` stays fast.
 
+Paths: every command reads and writes relative to the working directory, the workflow folder it is run in
+(``data/raw``, ``data/external``, ``results/...``), never relative to the installed package's folder; the
+global ``--root DIR`` runs a command as if started in ``DIR`` (``git -C``), paths on its command line included.
+
 Errors a user can cause (:mod:`obstacle_phase.errors`: ``RecordingError``, ``ConfigError``,
 ``DataError``, a missing file) print one line ``error: <message>`` to stderr and exit with status 1.
 """
@@ -79,20 +83,27 @@ def _info_arguments(p: argparse.ArgumentParser) -> None:
 
 def _info_run(args: argparse.Namespace) -> int:
     from obstacle_phase.io.mcap_format import summarize_recording
+    from obstacle_phase.io.recording import ANKLE_FROM_MARKER
 
     s = summarize_recording(args.file)
     m = s["meta"]
     print(f"{s['path']}: trial {s['trial_id']} (source: {s['source']}, schema version {m['schema_version']})")
-    print(f"{'channel':<18} {'messages':>8} {'rate_hz':>9} {'duration_s':>11} {'start_s':>9}")
+    w = max(18, *(len(t) for t in s["channels"]))
+    print(f"{'channel':<{w}} {'messages':>8} {'rate_hz':>9} {'duration_s':>11} {'start_s':>9}")
     for topic, c in s["channels"].items():
+        line = f"{topic:<{w}} {c['messages']:>8}"
         if "rate_hz" in c:
-            print(f"{topic:<18} {c['messages']:>8} {c['rate_hz']:>9.3f} {c['duration_s']:>11.3f} "
-                  f"{c['start_s']:>9.3f}")
-        else:
-            print(f"{topic:<18} {c['messages']:>8}")
+            line += f" {c['rate_hz']:>9.3f} {c['duration_s']:>11.3f} {c['start_s']:>9.3f}"
+        elif topic == "/imu/right_ankle" and s["mocap_only"]:
+            line += "  (mocap-only recording: no IMU)"
+        print(line)
     print(f"markers: {', '.join(s['markers'])}")
-    print(f"nominal rates: mocap {m['mocap_rate_hz']:g} Hz, IMU {m['imu_rate_hz']:g} Hz; IMU clock offset "
-          f"{m['imu_clock_offset_s']:g} s; mocap vertical axis {m['vertical_axis']} (IMU: ENU z up)")
+    if s["mocap_only"]:
+        imu = f"no IMU (ankle height from the {ANKLE_FROM_MARKER.removesuffix(' (no IMU)')})"
+    else:
+        imu = f"IMU {m['imu_rate_hz']:g} Hz; IMU clock offset {m['imu_clock_offset_s']:g} s"
+    print(f"nominal rates: mocap {m['mocap_rate_hz']:g} Hz, {imu}; mocap vertical axis {m['vertical_axis']}"
+          + ("" if s["mocap_only"] else " (IMU: ENU z up)"))
     print(f"obstacle: height {m['obstacle_height_mm']:g} mm, length {m['obstacle_length_mm']:g} mm, "
           f"distance {m['obstacle_distance_mm']:g} mm; lead limb {m['lead_limb']}; "
           f"leg length {m['leg_length_mm']:g} mm")
@@ -106,7 +117,9 @@ def _datasets_arguments(p: argparse.ArgumentParser) -> None:
                    help="dataset to fetch: xu2025-cross-obstacle, kiel2021-obstacle-bids, awinda-obstacle-laps")
     p.add_argument("--from", dest="mirror", metavar="DIR", default=None,
                    help="copy from a local mirror folder (e.g. ../shared/datasets/NAME) instead of git")
-    p.add_argument("--root", metavar="DIR", default=None, help="datasets folder (default data/external)")
+    p.add_argument("--dir", dest="datasets_dir", metavar="DIR", default=None,
+                   help="datasets folder (default data/external below the workflow folder, --root)")
+    p.add_argument("--root", dest="datasets_dir", default=None, help=argparse.SUPPRESS)  # the old name of --dir
     p.add_argument("--url", default=None, help="git URL instead of the registry's upstream (a mirror repository)")
     p.add_argument("--force", action="store_true", help="replace a copy that does not verify")
 
@@ -117,9 +130,9 @@ def _datasets_run(args: argparse.Namespace) -> int:
 
     if args.action == "list":
         if args.name is not None or args.mirror is not None or args.url is not None:
-            raise DataError("datasets list: arguments: expected none besides --root")
+            raise DataError("datasets list: arguments: expected none besides --dir")
         for name, spec in reg.DATASETS.items():
-            v = reg.verify(name, reg.dataset_root(name, args.root))
+            v = reg.verify(name, reg.dataset_root(name, args.datasets_dir))
             print(f"{name:<24} {v.status:<34} {v.root}")
             print(f"{'':<24} {spec.upstream_url} @ {spec.commit[:12]}; {len(spec.files)} files, "
                   f"{spec.size_bytes / 1e6:.1f} MB; {spec.licence}")
@@ -127,9 +140,9 @@ def _datasets_run(args: argparse.Namespace) -> int:
     if args.name is None:
         raise DataError(f"datasets fetch: NAME: missing (expected one of {', '.join(reg.DATASETS)})")
     if args.mirror is not None:
-        root = reg.fetch_from_mirror(args.name, args.mirror, args.root, force=args.force)
+        root = reg.fetch_from_mirror(args.name, args.mirror, args.datasets_dir, force=args.force)
     else:
-        root = reg.fetch_upstream(args.name, args.root, force=args.force, url=args.url)
+        root = reg.fetch_upstream(args.name, args.datasets_dir, force=args.force, url=args.url)
     print(f"{root}: {reg.verify(args.name, root).status}")
     return 0
 
@@ -174,11 +187,14 @@ def workflow_rulegraph_mermaid(repo_root) -> str:
 
 
 def _rulegraph_run(args: argparse.Namespace) -> int:
-    from obstacle_phase.workflow_io import REPO_ROOT
+    from pathlib import Path
 
-    readme_path = REPO_ROOT / "README.md"
+    root = Path.cwd()  # the workflow folder (main() has changed into --root)
+    readme_path = root / "README.md"
+    if not (root / "Snakefile").is_file() or not readme_path.is_file():
+        raise FileNotFoundError(f"{root}: no Snakefile and README.md (run in the workflow folder or give --root)")
     readme = readme_path.read_text(encoding="utf-8")
-    new = readme_with_rulegraph(readme, workflow_rulegraph_mermaid(REPO_ROOT))
+    new = readme_with_rulegraph(readme, workflow_rulegraph_mermaid(root))
     if args.check:
         if new != readme:
             print("error: README.md rule graph is stale: run `obstacle-phase rulegraph`", file=sys.stderr)
@@ -342,9 +358,20 @@ SUBCOMMANDS: dict[str, Subcommand] = {
 }
 
 
+ROOT_HELP = ("the workflow folder (a checkout or copy of the workflow): every relative path of a command, "
+             "its defaults (data/raw, data/external, results/...) and the paths given on the command line, is "
+             "taken from it, as if the command were started there (default: the working directory)")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="obstacle-phase",
-                                     description="Obstacle-crossing gait phase and trajectory tools.")
+    from obstacle_phase import __version__
+
+    parser = argparse.ArgumentParser(
+        prog="obstacle-phase", description="Obstacle-crossing gait phase and trajectory tools.",
+        epilog="Paths: the commands read and write below the working directory (data/raw, data/external, "
+               "results/), not below the installed package: run them in the workflow folder, or pass --root.")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    parser.add_argument("--root", metavar="DIR", default=None, help=ROOT_HELP)
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, cmd in SUBCOMMANDS.items():
         p = sub.add_parser(name, help=cmd.help, description=cmd.help)
@@ -353,16 +380,27 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; returns the exit status (0 ok, 1 a reported error, 2 bad usage)."""
+    """Run the command line; returns the exit status (0 ok, 1 a reported error, 2 bad usage).
+
+    With ``--root DIR`` the command runs in ``DIR`` (and the working directory is restored afterwards)."""
+    import os
+
     args = build_parser().parse_args(argv)
     from obstacle_phase.errors import UserFacingError
 
+    cwd = os.getcwd()
     try:
+        if args.root is not None:
+            if not os.path.isdir(args.root):
+                raise FileNotFoundError(f"--root {args.root}: not a folder (expected the workflow folder)")
+            os.chdir(args.root)
         return SUBCOMMANDS[args.command].run(args)
     except UserFacingError as exc:
         text = " ".join(str(exc).split())
         print(f"error: {text}", file=sys.stderr)
         return 1
+    finally:
+        os.chdir(cwd)
 
 
 if __name__ == "__main__":

@@ -122,7 +122,8 @@ def test_cli_import_mocap_only_and_the_angles_stage(tmp_path, capsys):
     z = pts["rAnk"][:, 2]
     np.testing.assert_allclose(df["ankle_height_mm"], z - np.percentile(z, 5), atol=1e-6)
     assert main(["info", str(out / "pp003" / "obstacleHigh.mcap")]) == 0
-    assert "/imu/right_ankle          0       nan" in capsys.readouterr().out
+    info = capsys.readouterr().out
+    assert "/imu/right_ankle          0  (mocap-only recording: no IMU)" in info and "IMU 199.86 Hz" not in info
 
 
 def test_cli_import_config_adds_lab_names(tmp_path, capsys):

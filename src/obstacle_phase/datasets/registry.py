@@ -152,7 +152,7 @@ DATASETS: dict[str, DatasetSpec] = {
     )
 }
 
-#: where datasets live, relative to the repository root (gitignored)
+#: where datasets live, relative to the workflow folder (gitignored)
 EXTERNAL_DIR = "data/external"
 
 
@@ -163,12 +163,12 @@ def _spec(name: str) -> DatasetSpec:
 
 
 def external_dir(base: str | os.PathLike | None = None) -> Path:
-    """``base`` if given, else ``<repository root>/data/external``."""
+    """``base`` if given, else ``data/external`` below the working directory (the workflow folder the command
+    runs in; never the installed package's folder, which a copy of the workflow or a non-editable install
+    does not read)."""
     if base is not None:
         return Path(base)
-    from obstacle_phase.workflow_io import REPO_ROOT
-
-    return REPO_ROOT / EXTERNAL_DIR
+    return Path.cwd() / EXTERNAL_DIR
 
 
 def dataset_root(name: str, base: str | os.PathLike | None = None) -> Path:

@@ -534,16 +534,50 @@ def read_recording(path: str | os.PathLike) -> Recording:
     return Recording(meta=meta, markers=markers, imu=imu)
 
 
+def _channel_log_times(path: str | os.PathLike) -> dict[str, list[int]]:
+    """Every channel of an MCAP file -> its messages' log times (ns), in file order; bodies are not decoded."""
+    from mcap.reader import make_reader
+
+    out: dict[str, list[int]] = {}
+    with open(path, "rb") as fh:
+        reader = make_reader(fh)
+        summary = reader.get_summary()
+        for c in (summary.channels.values() if summary is not None else ()):
+            out.setdefault(c.topic, [])
+        for _schema, channel, message in reader.iter_messages(log_time_order=False):
+            out.setdefault(channel.topic, []).append(message.log_time)
+    return out
+
+
+def _channel_stats(t_s) -> dict:
+    t = np.asarray(t_s, dtype=float)
+    if len(t) == 0:
+        return {"messages": 0}
+    dur = float(t[-1] - t[0]) if len(t) > 1 else 0.0
+    out = {"messages": len(t), "duration_s": dur, "start_s": float(t[0])}
+    if dur > 0:
+        out["rate_hz"] = (len(t) - 1) / dur
+    return out
+
+
 def summarize_recording(path: str | os.PathLike) -> dict:
-    """Channels, message counts, measured rates (Hz) and durations (s) of a recording (for ``info``)."""
+    """Channels, message counts, measured rates (Hz) and durations (s) of a recording (for ``info``).
+
+    ``channels`` has every channel of the file, the recording's own three first and then any other (the
+    ``/control/*`` channels of a replay), each with ``messages`` and, when it has more than one message,
+    ``duration_s``, ``start_s`` and ``rate_hz`` (no rate for a single message or an empty channel, such as a
+    mocap-only recording's IMU). The recording's channels are timed by the exact ``t_s`` of their bodies,
+    the others by their log times.
+    """
     rec = read_recording(path)
     out = {"path": str(path), "trial_id": rec.meta.trial_id, "source": rec.meta.source, "channels": {}}
-    for topic, t in ((MARKERS_TOPIC, rec.markers.t_s), (IMU_TOPIC, rec.imu.t_s)):
-        dur = float(t[-1] - t[0]) if len(t) > 1 else 0.0
-        rate = (len(t) - 1) / dur if dur > 0 else float("nan")
-        out["channels"][topic] = {"messages": len(t), "rate_hz": rate, "duration_s": dur,
-                                  "start_s": float(t[0]) if len(t) else float("nan")}
+    out["channels"][MARKERS_TOPIC] = _channel_stats(rec.markers.t_s)
+    out["channels"][IMU_TOPIC] = _channel_stats(rec.imu.t_s)
     out["channels"][TRIAL_TOPIC] = {"messages": 1}
+    for topic, ns in _channel_log_times(path).items():
+        if topic not in out["channels"]:
+            out["channels"][topic] = _channel_stats(np.asarray(ns, dtype=np.int64) / 1e9)
     out["markers"] = list(rec.markers.names)
     out["meta"] = dataclasses.asdict(rec.meta)
+    out["mocap_only"] = is_mocap_only(rec.meta)
     return out
