@@ -8,6 +8,7 @@ from xu_fixture import walk_angles, xu_table
 from obstacle_phase.phase.config import PhaseConfig
 from obstacle_phase.sim import real as R
 from obstacle_phase.sim.config import RealConfig
+from obstacle_phase.swings import detect_awinda_crossings
 from obstacle_phase.workflow_io import DataError
 
 
@@ -156,7 +157,7 @@ CROSSINGS = [("right", 5), ("left", 5), ("right", 9), ("left", 9), ("left", 14),
 
 def test_awinda_crossings_found_with_bounds_and_roles():
     a = walk_angles(CROSSINGS)
-    found = R.detect_awinda_crossings(a, RealConfig())
+    found = detect_awinda_crossings(a, RealConfig())
     got = [(c.leg, c.role, c.pass_index) for c in found]
     assert got == [("right", "leading", 0), ("left", "trailing", 0), ("right", "leading", 1),
                    ("left", "trailing", 1), ("left", "leading", 2), ("right", "trailing", 2)]
@@ -173,11 +174,11 @@ def test_awinda_roles_one_high_step_per_obstacle_all_lead():
     """The Awinda laps' pattern: at each obstacle one leg steps high and the other leg's next swing is level;
     the second leg's high step at a later obstacle of the same pass (2 s on) leads its own obstacle."""
     a = walk_angles([("left", 5), ("left", 7), ("right", 9), ("right", 11)])
-    found = R.detect_awinda_crossings(a, RealConfig())
+    found = detect_awinda_crossings(a, RealConfig())
     assert [(c.leg, c.role, c.pass_index) for c in found] == [
         ("left", "leading", 0), ("left", "leading", 0), ("right", "leading", 0), ("right", "leading", 0)]
     # a shorter trailing delay than the step (0.5 s here) turns the fixture's trailing crossings into leads
-    short = R.detect_awinda_crossings(walk_angles(CROSSINGS), RealConfig(awinda_trail_max_delay_s=0.4))
+    short = detect_awinda_crossings(walk_angles(CROSSINGS), RealConfig(awinda_trail_max_delay_s=0.4))
     assert {c.role for c in short} == {"leading"}
 
 
@@ -209,7 +210,7 @@ def test_awinda_level_walking_only_is_a_one_line_error():
     with pytest.raises(DataError, match="found 0 crossing"):
         R.awinda_cases(walk_angles([]), RealConfig())
     with pytest.raises(DataError, match="left_knee_deg"):
-        R.detect_awinda_crossings(walk_angles([]).drop(columns="left_knee_deg"), RealConfig())
+        detect_awinda_crossings(walk_angles([]).drop(columns="left_knee_deg"), RealConfig())
 
 
 # ------------------------------------------------------------------------------------------ headline rows

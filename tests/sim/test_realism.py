@@ -136,7 +136,8 @@ def test_awinda_swings_flag_crossings_and_the_other_legs_next_swing():
     from xu_fixture import walk_angles
 
     from obstacle_phase.sim.config import RealConfig
-    from obstacle_phase.sim.realism import awinda_durations, awinda_swings
+    from obstacle_phase.sim.realism import awinda_durations
+    from obstacle_phase.swings import awinda_swings
 
     a = walk_angles([("right", 3), ("right", 8)])
     sw = awinda_swings(a, RealConfig())
@@ -186,7 +187,8 @@ def _write_generated_omc(folder, rate_hz=200.0):
 
 
 def test_kiel_swings_find_roles_durations_pelvis_speed_and_foot_events(tmp_path):
-    from obstacle_phase.sim.realism import _segment, kiel_swings
+    from obstacle_phase.sim.realism import _segment
+    from obstacle_phase.swings import kiel_swings
 
     motion, sim = _write_generated_omc(tmp_path)
     got = kiel_swings(motion)

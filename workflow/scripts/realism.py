@@ -17,10 +17,10 @@ def main(run):
         awinda_durations,
         duration_rows,
         kiel_rows,
-        kiel_swings,
         realism_table,
         synthetic_timing,
     )
+    from obstacle_phase.swings import kiel_swings
     from obstacle_phase.synth.config import SynthConfig
 
     xu = load_xu_swings(Path(run.input.xu_root))

@@ -39,6 +39,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from obstacle_phase.io._tables import angular_velocity_radps, find_columns, parse_table, rotations
 from obstacle_phase.io.recording import RecordingError
 
 if TYPE_CHECKING:
@@ -104,18 +105,16 @@ def read_awinda_txt(path: str | os.PathLike, rate_hz: float | None = None,
     a counter that repeats, goes back or jumps by more than ``max_gap_packets``, or a quaternion whose norm
     is off 1 by more than 1 %.
     """
-    from obstacle_phase.io.xsens import _find, _parse_table
-
     path = Path(path)
     if not path.is_file():
         raise RecordingError(f"{path}: file: missing (expected an Xsens MT Manager export MT_*.txt)")
-    header_rate, columns, values, line_nos = _parse_table(path)
+    header_rate, columns, values, line_nos = parse_table(path)
     header = _header_fields(path)
     for name in _REQUIRED:
-        if _find(columns, (name,)) is None:
+        if find_columns(columns, (name,)) is None:
             raise RecordingError(f"{path}: column {name}: missing (expected the Awinda export columns "
                                  f"{' '.join(_REQUIRED)})")
-    idx = {n: _find(columns, (n,))[0] for n in _REQUIRED}
+    idx = {n: find_columns(columns, (n,))[0] for n in _REQUIRED}
     for n in _REQUIRED:
         bad = ~np.isfinite(values[:, idx[n]])
         if bad.any():
@@ -227,22 +226,6 @@ def load_awinda_session(folder: str | os.PathLike, mapping_xml: str | os.PathLik
 
 
 # ------------------------------------------------------------------------------------------ sagittal angles
-def _rotations(quat_wxyz: np.ndarray):
-    from scipy.spatial.transform import Rotation
-
-    return Rotation.from_quat(quat_wxyz[:, [1, 2, 3, 0]])
-
-
-def angular_velocity_radps(quat_wxyz: np.ndarray, t_s: np.ndarray) -> np.ndarray:
-    """(S, 3) angular velocity in the sensor frame, rad/s, from consecutive orientations (sensor -> global);
-    sample i holds the rotation from i to i + 1 (the last sample repeats the one before)."""
-    rot = _rotations(quat_wxyz)
-    if len(t_s) < 2:
-        return np.zeros((len(t_s), 3))
-    rel = (rot[:-1].inv() * rot[1:]).as_rotvec() / np.diff(t_s)[:, None]
-    return np.vstack([rel, rel[-1:]])
-
-
 def _common_grid(session: dict[str, AwindaStream], segments: list[str]) -> tuple[np.ndarray, float]:
     rates = {session[s].rate_hz for s in segments}
     if len(rates) != 1:
@@ -259,7 +242,7 @@ def _on_grid(stream: AwindaStream, grid: np.ndarray) -> np.ndarray:
     """Quaternions on the counter grid (dropped packets: slerp between neighbours)."""
     from scipy.spatial.transform import Slerp
 
-    rot = _rotations(stream.quat_wxyz)
+    rot = rotations(stream.quat_wxyz)
     q = Slerp(stream.packet_counter.astype(float), rot)(grid.astype(float)).as_quat()
     return q[:, [3, 0, 1, 2]]
 
@@ -273,7 +256,7 @@ def _flexion_axis(omega: np.ndarray) -> np.ndarray:
 def _segment_angle(quat_wxyz: np.ndarray, axis_s: np.ndarray, up_s: np.ndarray) -> np.ndarray:
     """Inclination (deg) of the vertical seen in the sensor frame, in the plane perpendicular to ``axis_s``,
     from ``up_s`` (the standing vertical); positive for a rotation of the segment about +axis."""
-    z_s = _rotations(quat_wxyz).inv().apply([0.0, 0.0, 1.0])  # global up seen by the sensor
+    z_s = rotations(quat_wxyz).inv().apply([0.0, 0.0, 1.0])  # global up seen by the sensor
     fwd_s = np.cross(axis_s, up_s)
     # segment rotated by +a about axis => the global up, seen by the sensor, turns by -a
     return np.degrees(np.arctan2(-(z_s @ fwd_s), z_s @ up_s))
@@ -310,7 +293,7 @@ def sagittal_angles(session: dict[str, AwindaStream], static_s: float = 1.0) -> 
         for seg in ("thigh", "shank"):
             name = f"{side}_{seg}"
             axis = _flexion_axis(omega[name])
-            up = _rotations(quats[name][window]).inv().apply([0.0, 0.0, 1.0]).mean(axis=0)
+            up = rotations(quats[name][window]).inv().apply([0.0, 0.0, 1.0]).mean(axis=0)
             up = up - (up @ axis) * axis
             if np.linalg.norm(up) < 1e-6:
                 raise RecordingError(f"recording: segment {name}: expected a long axis away from the flexion "
@@ -320,8 +303,8 @@ def sagittal_angles(session: dict[str, AwindaStream], static_s: float = 1.0) -> 
         if np.percentile(thigh, 99) < -np.percentile(thigh, 1):
             axes["thigh"] = -axes["thigh"]
             thigh = -thigh
-        glob_t = _rotations(quats[f"{side}_thigh"]).apply(axes["thigh"])
-        glob_s = _rotations(quats[f"{side}_shank"]).apply(axes["shank"])
+        glob_t = rotations(quats[f"{side}_thigh"]).apply(axes["thigh"])
+        glob_s = rotations(quats[f"{side}_shank"]).apply(axes["shank"])
         if np.mean(np.sum(glob_t * glob_s, axis=1)) < 0:
             axes["shank"] = -axes["shank"]
         shank = _segment_angle(quats[f"{side}_shank"], axes["shank"], ups["shank"])

@@ -30,22 +30,19 @@ from __future__ import annotations
 
 import math
 import os
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from obstacle_phase.errors import RecordingError
+from obstacle_phase.io._tables import angular_velocity_radps, find_columns, parse_table
 from obstacle_phase.io.config import ImportConfig
 from obstacle_phase.io.recording import ImuSamples
 
-_RATE_RE = re.compile(r"^//\s*(update rate|sample rate)\s*:\s*([0-9.eE+-]+)\s*hz", re.IGNORECASE)
 _QUAT_SETS = (("Quat_q0", "Quat_q1", "Quat_q2", "Quat_q3"), ("Quat_w", "Quat_x", "Quat_y", "Quat_z"))
 _EULER_SETS = (("Roll", "Pitch", "Yaw"), ("Euler_X", "Euler_Y", "Euler_Z"))
 _FREE_SETS = (("FreeAcc_X", "FreeAcc_Y", "FreeAcc_Z"), ("FreeAcc_E", "FreeAcc_N", "FreeAcc_U"))
-#: Xsens IMUs sample at most at 1 kHz (MTi-600 2 kHz): a header rate above this is not a rate
-_MAX_RATE_HZ = 10_000.0
 #: a counter step this large (half the counter's range) is a jump backwards (packets out of order), not
 #: dropped packets: 32768 packets are 5.5 min at 100 Hz
 _COUNTER_MAX_STEP = 65536 // 2
@@ -73,84 +70,9 @@ class XsensData:
     notes: list = field(default_factory=list)
 
 
-def _find(columns: list[str], names: tuple[str, ...]) -> list[int] | None:
-    lower = [c.lower() for c in columns]
-    if all(n.lower() in lower for n in names):
-        return [lower.index(n.lower()) for n in names]
-    return None
-
-
-def _parse_table(path: Path) -> tuple[float | None, list[str], np.ndarray, list[int]]:
-    """Header rate (Hz or None), column names, (N, C) float values (NaN for empty), each row's line number."""
-    try:
-        text = path.read_text(encoding="utf-8-sig", errors="replace")
-    except OSError as exc:
-        raise RecordingError(f"{path}: file: unreadable ({exc.strerror}); expected an Xsens export") from None
-    lines = text.splitlines()
-    rate = None
-    i = 0
-    while i < len(lines) and (lines[i].startswith("//") or not lines[i].strip()):
-        m = _RATE_RE.match(lines[i].strip())
-        if m:
-            try:
-                rate = float(m.group(2))
-            except ValueError:
-                rate = math.nan
-            if not (math.isfinite(rate) and 0 < rate <= _MAX_RATE_HZ):
-                raise RecordingError(f"{path}: line {i + 1}, field {m.group(1)}: expected a rate in (0, "
-                                     f"{_MAX_RATE_HZ:g}] Hz, got {lines[i].strip()!r}")
-        i += 1
-    if i >= len(lines):
-        raise RecordingError(f"{path}: header row: missing (expected a column header after the // lines)")
-    head = lines[i]
-    delim = "\t" if "\t" in head else ("," if "," in head else ";" if ";" in head else "\t")
-    columns = [c.strip() for c in head.split(delim)]
-    while columns and columns[-1] == "":
-        columns.pop()  # trailing delimiter
-    if "" in columns:
-        raise RecordingError(f"{path}: line {i + 1}: expected a name for every column, got an empty one at "
-                             f"column {columns.index('') + 1}")
-    n_col = len(columns)
-    rows = []
-    line_nos = []
-    for k, ln in enumerate(lines[i + 1:], i + 2):
-        if not ln.strip():
-            continue
-        cells = [c.strip() for c in ln.split(delim)]
-        while len(cells) > n_col and cells[-1] == "":
-            cells.pop()
-        if len(cells) > n_col:
-            raise RecordingError(f"{path}: line {k}: expected at most {n_col} cells (header), got {len(cells)}")
-        cells += [""] * (n_col - len(cells))
-        line_nos.append(k)
-        try:
-            rows.append([float(c) if c else math.nan for c in cells])
-        except ValueError:
-            # only the columns we use must be numeric; text columns (UTC strings, Status words) become NaN
-            rows.append([_maybe_float(c) for c in cells])
-    if not rows:
-        raise RecordingError(f"{path}: data: no samples (expected rows after the header)")
-    if not text.endswith(("\n", "\r")):
-        # a file cut inside its last row: short rows are padded and a cut number still parses, so a last row
-        # without its line break is never trusted
-        raise RecordingError(f"{path}: line {line_nos[-1]}: expected the last row to end with a line break "
-                             "(the file looks cut mid-row; export it again)")
-    if len(rows) < 2:
-        raise RecordingError(f"{path}: data: expected at least 2 samples (a rate and a motion), got "
-                             f"{len(rows)}")
-    return rate, columns, np.array(rows, dtype=float), line_nos
-
-
-def _maybe_float(c: str) -> float:
-    try:
-        return float(c) if c else math.nan
-    except ValueError:
-        return math.nan
-
-
 def _required(path: Path, columns: list[str], values: np.ndarray, names: tuple[str, ...], line_nos: list[int],
               what: str) -> np.ndarray:
-    idx = _find(columns, names)
+    idx = find_columns(columns, names)
     if idx is None:
         missing = [n for n in names if n.lower() not in [c.lower() for c in columns]]
         raise RecordingError(f"{path}: column {missing[0]}: missing (expected {what})")
@@ -184,10 +106,10 @@ def _timestamps(path: Path, columns: list[str], values: np.ndarray, rate: float 
                 line_nos: list[int], default_rate_hz: float | None = None) -> tuple[np.ndarray, float]:
     """IMU clock (s, 0 at the first sample) and the rate (Hz); ``default_rate_hz`` stands in for a header
     without a rate when there is no SampleTimeFine column."""
-    if rate is None and default_rate_hz is not None and _find(columns, ("SampleTimeFine",)) is None:
+    if rate is None and default_rate_hz is not None and find_columns(columns, ("SampleTimeFine",)) is None:
         rate = float(default_rate_hz)
-    counter = _find(columns, ("PacketCounter",)) or _find(columns, ("Counter",))
-    fine = _find(columns, ("SampleTimeFine",))
+    counter = find_columns(columns, ("PacketCounter",)) or find_columns(columns, ("Counter",))
+    fine = find_columns(columns, ("SampleTimeFine",))
     fine_steps = None
     if fine is not None:
         f = _finite(path, values[:, fine[0]], ["SampleTimeFine"], line_nos, "sample time")
@@ -273,20 +195,20 @@ def read_xsens(path: str | os.PathLike, config: ImportConfig | None = None) -> X
 
     config = config or ImportConfig()
     path = Path(path)
-    rate, columns, values, line_nos = _parse_table(path)
+    rate, columns, values, line_nos = parse_table(path)
     t_s, rate = _timestamps(path, columns, values, rate, line_nos, config.imu_rate_hz)
     if not (math.isfinite(rate) and rate > 0):
         raise RecordingError(f"{path}: rate: expected a rate > 0 Hz from the header or SampleTimeFine, got {rate}")
     acc = _required(path, columns, values, ("Acc_X", "Acc_Y", "Acc_Z"), line_nos, "acceleration in m/s^2")
-    has_quat = any(_find(columns, names) is not None for names in _QUAT_SETS)
-    if _find(columns, ("Gyr_X", "Gyr_Y", "Gyr_Z")) is None and has_quat:
+    has_quat = any(find_columns(columns, names) is not None for names in _QUAT_SETS)
+    if find_columns(columns, ("Gyr_X", "Gyr_Y", "Gyr_Z")) is None and has_quat:
         gyr = None  # Awinda / MT Manager 2022: derived from the quaternions below
     else:
         gyr = _required(path, columns, values, ("Gyr_X", "Gyr_Y", "Gyr_Z"), line_nos, "angular rate in rad/s")
 
     quat = None
     for names in _QUAT_SETS:
-        if _find(columns, names) is not None:
+        if find_columns(columns, names) is not None:
             quat = _required(path, columns, values, names, line_nos, "orientation quaternion")
             norm = np.linalg.norm(quat, axis=1, keepdims=True)
             if np.any(np.abs(norm - 1) > 0.01):
@@ -298,7 +220,7 @@ def read_xsens(path: str | os.PathLike, config: ImportConfig | None = None) -> X
             break
     else:
         for names in _EULER_SETS:
-            if _find(columns, names) is not None:
+            if find_columns(columns, names) is not None:
                 rpy = _required(path, columns, values, names, line_nos, "Euler angles in deg")
                 # Xsens Euler: R = Rz(yaw) Ry(pitch) Rx(roll), sensor -> global
                 x, y, z, w = Rotation.from_euler("ZYX", rpy[:, ::-1], degrees=True).as_quat().T
@@ -317,13 +239,11 @@ def read_xsens(path: str | os.PathLike, config: ImportConfig | None = None) -> X
 
     gyro_source = "file"
     if gyr is None:
-        from obstacle_phase.io.awinda import angular_velocity_radps
-
         gyr = angular_velocity_radps(quat, t_s)
         gyro_source = "derived:quaternion"
     free = None
     for names in _FREE_SETS:
-        if _find(columns, names) is not None:
+        if find_columns(columns, names) is not None:
             free = _required(path, columns, values, names, line_nos, "free acceleration in m/s^2")
             free_source = "file"
             break

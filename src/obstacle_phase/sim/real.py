@@ -64,6 +64,7 @@ from obstacle_phase.sim.streaming import (
     simulate_stream,
     warm_up,
 )
+from obstacle_phase.swings import AwindaCrossing, detect_awinda_crossings
 
 #: keys of a per-stream row of the real-crossing table, then the scores
 TRIAL_KEYS = ["key", "subject", "limb", "leg", "trial", "height_mm", "role", "pass", "split", "rate_hz",
@@ -384,115 +385,6 @@ def gather_chunks(parts: list[pd.DataFrame], cfg) -> pd.DataFrame:
 
 
 # --------------------------------------------------------------------------- Awinda laps
-
-
-@dataclass
-class AwindaCrossing:
-    """One crossing swing found in an Awinda recording (times in s on the recording's clock)."""
-
-    leg: str
-    role: str
-    pass_index: int
-    stream_start_t_s: float
-    onset_t_s: float
-    peak_t_s: float
-    end_t_s: float
-    thigh_peak_deg: float
-    knee_peak_deg: float
-
-
-def _peaks(x: np.ndarray, rate_hz: float, prominence: float):
-    from scipy.signal import find_peaks
-
-    return find_peaks(x, prominence=prominence, distance=max(1, int(0.5 * rate_hz)))[0]
-
-
-def _first_minimum(x: np.ndarray, start: int, stop: int, prominence: float = 3.0) -> int:
-    """Index of the first minimum of ``x`` after ``start`` (up to ``stop``) standing out by ``prominence``; the
-    lowest sample of the range when there is none."""
-    from scipy.signal import find_peaks
-
-    seg = x[start:stop + 1]
-    mins = find_peaks(-seg, prominence=prominence)[0]
-    return start + int(mins[0] if mins.size else np.argmin(seg))
-
-
-def knee_peak_near(kn: np.ndarray, p: int, w: int) -> int:
-    """Index of the knee's peak of the swing whose thigh peaks at ``p``: the knee peaks mid-swing, before the
-    thigh does (and not in the next swing), so it is searched from ``w // 2`` samples before ``p`` to
-    ``w // 4`` after."""
-    k_lo, k_hi = max(0, p - w // 2), min(len(kn) - 1, p + w // 4)
-    return k_lo + int(np.argmax(kn[k_lo:k_hi + 1]))
-
-
-def swing_bounds(th: np.ndarray, kn: np.ndarray, p: int, w: int) -> tuple[int, int, int]:
-    """``(onset, knee_peak, end)`` sample indices of the swing whose thigh peaks at ``p`` (the Xu segment):
-    onset = the thigh minimum in the ``w`` samples before ``p``, the knee peak (:func:`knee_peak_near`), end =
-    the first knee minimum (prominence 3 deg) within ``w`` samples after the knee peak."""
-    lo = max(0, p - w)
-    k_peak = knee_peak_near(kn, p, w)
-    end = _first_minimum(kn, k_peak, min(len(kn) - 1, k_peak + w))
-    onset = lo + int(np.argmin(th[lo:p + 1]))
-    return onset, k_peak, end
-
-
-def detect_awinda_crossings(angles: pd.DataFrame, cfg) -> list[AwindaCrossing]:
-    """Crossing swings of both legs in ``angles`` (:func:`obstacle_phase.io.awinda.sagittal_angles`).
-
-    A swing is a peak of a thigh angle (prominence 10 deg, peaks at least 0.5 s apart); it is a crossing when
-    its thigh peak lies in ``[awinda_thigh_peak_min_deg, awinda_thigh_peak_max_deg]`` (level walking peaks at
-    20-40 deg, crossings at 45-90: the dataset's README) and the knee flexes to at least
-    ``awinda_knee_peak_min_deg`` within ``awinda_window_s`` of it (leg lifts while standing, at the start
-    of the recording, raise the thigh with a nearly straight knee; level swings flex the knee to ~60-66 deg).
-    The knee peak is searched from half ``awinda_window_s`` before the thigh peak to a quarter after (the knee
-    peaks mid-swing, before the thigh). Its bounds follow the Xu definition: onset = the thigh minimum in the
-    ``awinda_window_s`` before the peak, end = the first knee minimum (prominence 3 deg) after the knee's
-    peak (the knee straight at landing, before its loading-response flexion);
-    the stream starts at the end of the same leg's previous swing (the knee minimum after its previous thigh
-    peak: heel strike), so it carries the whole preceding stance.
-
-    Roles. The laps carry no role labels these files can be aligned to better than ~1 s, so roles are inferred
-    from the steps: a crossing is ``trailing`` when the other leg's crossing came at most
-    ``awinda_trail_max_delay_s`` before it (peak to peak: the step before), and ``leading`` otherwise (the
-    first leg over its obstacle). Crossings closer than ``awinda_pass_gap_s`` (peak to peak) are numbered as
-    one pass over an obstacle group (``pass_index``). On the Awinda laps (Test 4) every crossing leads: at each
-    obstacle one leg steps high (thigh peak 60-79 deg, knee 81-92) and the other leg's next swing, 0.77-0.95 s
-    later, is a level one (thigh peak 31-40 deg, knee 57-72: not a crossing by the thresholds above); the
-    Dot sensors' logged foot heights say the same (docs/notes/realism.md, "Swing durations"). An earlier rule (the
-    leg lifting first in a pass leads, the other leg's crossings of the pass trail) called the second leg's
-    high steps at later obstacles (2.1-4.3 s after the first leg's) trailing.
-    """
-    for col in ("t_s", "left_thigh_deg", "right_thigh_deg", "left_knee_deg", "right_knee_deg"):
-        if col not in angles.columns:
-            raise DataError(f"Awinda angles: column '{col}' missing (expected sagittal_angles' table)")
-    t = angles["t_s"].to_numpy(float)
-    rate = round(1.0 / float(np.median(np.diff(t))), 6)
-    w = round(cfg.awinda_window_s * rate)
-    found = []
-    for leg in ("left", "right"):
-        th = angles[f"{leg}_thigh_deg"].to_numpy(float)
-        kn = angles[f"{leg}_knee_deg"].to_numpy(float)
-        peaks = _peaks(th, rate, 10.0)
-        prev_end = None
-        for p in peaks:
-            onset, k_peak, end = swing_bounds(th, kn, p, w)
-            is_crossing = (cfg.awinda_thigh_peak_min_deg <= th[p] <= cfg.awinda_thigh_peak_max_deg
-                           and kn[k_peak] >= cfg.awinda_knee_peak_min_deg)
-            if is_crossing and prev_end is not None and prev_end < onset and end > k_peak:
-                found.append(AwindaCrossing(leg, "", -1, float(t[prev_end]), float(t[onset]), float(t[p]),
-                                            float(t[end]), float(th[p]), float(kn[k_peak])))
-            prev_end = end
-    found.sort(key=lambda c: c.peak_t_s)
-    pass_index, last = -1, None
-    for c in found:
-        if last is None or c.peak_t_s - last.peak_t_s > cfg.awinda_pass_gap_s:
-            pass_index += 1
-        c.pass_index = pass_index
-        trails = (last is not None and last.leg != c.leg
-                  and c.peak_t_s - last.peak_t_s <= cfg.awinda_trail_max_delay_s)
-        c.role = "trailing" if trails else "leading"
-        last = c
-    return found
 
 
 def awinda_cases(angles: pd.DataFrame, cfg, source: str = "awinda") -> list[StreamCase]:

@@ -262,136 +262,13 @@ def synthetic_timing(cfg: SynthConfig, subjects: Sequence, n_per_subject: int, s
     return pd.DataFrame(rows)
 
 
-def awinda_swings(angles: pd.DataFrame, real_cfg) -> pd.DataFrame:
-    """Every swing of both legs in the Awinda ``angles`` (:func:`obstacle_phase.io.awinda.sagittal_angles`),
-    bounded as :func:`obstacle_phase.sim.real.detect_awinda_crossings` bounds crossings (thigh peaks of
-    prominence 10 deg; onset = thigh minimum in the ``awinda_window_s`` before, end = first knee minimum after
-    the knee peak): columns ``leg``, ``onset_t_s``, ``end_t_s``, ``duration_s``, ``thigh_peak_deg``,
-    ``knee_peak_deg``, ``crossing`` (thigh and knee peaks in the crossing bands of ``real_cfg``) and
-    ``after_crossing`` (the first swing of the other leg after a crossing swing: where a two-limb crossing's
-    trailing swing would be)."""
-    from obstacle_phase.sim.real import _peaks, swing_bounds
-
-    t = angles["t_s"].to_numpy(float)
-    rate = round(1.0 / float(np.median(np.diff(t))), 6)
-    w = round(real_cfg.awinda_window_s * rate)
-    rows = []
-    for leg in ("left", "right"):
-        th = angles[f"{leg}_thigh_deg"].to_numpy(float)
-        kn = angles[f"{leg}_knee_deg"].to_numpy(float)
-        for p in _peaks(th, rate, 10.0):
-            onset, k_peak, end = swing_bounds(th, kn, p, w)
-            rows.append({"leg": leg, "onset_t_s": float(t[onset]), "peak_t_s": float(t[p]),
-                         "end_t_s": float(t[end]), "duration_s": float(t[end] - t[onset]),
-                         "thigh_peak_deg": float(th[p]), "knee_peak_deg": float(kn[k_peak]),
-                         "crossing": bool(real_cfg.awinda_thigh_peak_min_deg <= th[p]
-                                          <= real_cfg.awinda_thigh_peak_max_deg
-                                          and kn[k_peak] >= real_cfg.awinda_knee_peak_min_deg)})
-    df = pd.DataFrame(rows).sort_values("peak_t_s").reset_index(drop=True)
-    after = np.zeros(len(df), bool)
-    for i in np.flatnonzero(df["crossing"].to_numpy()):
-        later = np.flatnonzero((df.index > i) & (df["leg"] != df.at[i, "leg"]))
-        if later.size:
-            after[later[0]] = True
-    df["after_crossing"] = after
-    return df
-
-
 def awinda_durations(angles: pd.DataFrame, real_cfg) -> np.ndarray:
     """Durations (s) of the Awinda crossing swings in ``angles``, found as the real-crossing experiment finds
-    them (:func:`obstacle_phase.sim.real.detect_awinda_crossings`), both legs pooled (see
+    them (:func:`obstacle_phase.swings.detect_awinda_crossings`), both legs pooled (see
     :data:`DURATION_POPULATION` for why they stand for the leading swing only)."""
-    from obstacle_phase.sim.real import detect_awinda_crossings
+    from obstacle_phase.swings import detect_awinda_crossings
 
     return np.array([c.end_t_s - c.onset_t_s for c in detect_awinda_crossings(angles, real_cfg)])
-
-
-def kiel_swings(motion_tsv, window_s: float = 0.8, smoothing_s: float = 0.05, foot_points=("{s}Toe", "{s}Heel"),
-                floor_band_mm: float = 20.0, slow_mps: float = 0.2) -> dict:
-    """Each leg's crossing swing in the Kiel OMC recording ``motion_tsv``
-    (:func:`obstacle_phase.datasets.kiel.omc_files`'s ``motion``): ``{role: {"leg", "onset_t_s", "end_t_s",
-    "duration_s", "pelvis_speed_mps", "knee_peak_deg", "toe_off_t_s", "heel_strike_t_s"}}``, roles
-    ``trailing`` / ``leading``.
-
-    Angles: METHOD section 2's marker angles of the canonical markers (:func:`obstacle_phase.io.bids.
-    read_bids_mocap`: iliac crest, virtual knee, malleolus; occluded virtual-knee frames interpolated
-    linearly), smoothed for detection over ``smoothing_s``. A leg's crossing swing is its thigh peak
-    (prominence 10 deg) with the highest knee flexion within half ``window_s`` before to a quarter after it;
-    onset = the thigh minimum in the ``window_s`` before the peak, end = the first knee minimum (prominence 3
-    deg) after the knee peak (the Xu / Awinda segment). The leg whose crossing swing comes first leads.
-    Pelvis speed: the mean iliac markers' forward velocity, averaged over the swing. Foot events from the toe
-    and heel markers (``foot_points``, ``{s}`` = ``l`` / ``r``): a marker is on the ground within
-    ``floor_band_mm`` of its lowest level (5th percentile of its height) while slower than ``slow_mps``
-    forward; toe-off = the toe's last frame on the ground before the knee peak, heel strike = the heel's first
-    after it (first contact: a heel that touches and bounces counts at its touch).
-    """
-    import warnings
-
-    from obstacle_phase.errors import DataError
-    from obstacle_phase.io.bids import BidsUnitWarning, position_factor_mm, read_bids_mocap, read_bids_motion
-    from obstacle_phase.kinematics import leg_angles_deg, parse_vertical_axis, sagittal_frame
-    from obstacle_phase.segmentation import smooth_for_detection
-    from obstacle_phase.sim.real import _peaks, knee_peak_near, swing_bounds
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", BidsUnitWarning)  # the m-that-is-mm correction, reported by import
-        bm = read_bids_mocap(motion_tsv)
-        motion = read_bids_motion(motion_tsv)
-        factor = position_factor_mm(motion)
-    mk, rate = bm.mocap.markers, float(bm.mocap.rate_hz)
-    t = np.asarray(mk.t_s, float)
-
-    def gaps_filled(xyz, what: str) -> np.ndarray:  # marker gaps linearly interpolated
-        xyz = np.array(xyz, float)
-        ok = np.isfinite(xyz).all(axis=1)
-        if ok.sum() < 2:
-            raise DataError(f"{motion_tsv}: {what}: expected it visible in the recording")
-        for c in range(3):
-            xyz[~ok, c] = np.interp(t[~ok], t[ok], xyz[ok, c])
-        return xyz
-
-    def filled(name: str) -> np.ndarray:
-        return gaps_filled(mk.marker(name), f"marker {name}")
-
-    pelvis = 0.5 * (filled("L_ILIAC") + filled("R_ILIAC"))
-    fwd, up = sagittal_frame(pelvis, filled("R_MALLEOLUS"), parse_vertical_axis(bm.mocap.vertical_axis), 200.0,
-                             trial_id=str(motion_tsv))
-    speed = np.gradient(smooth_for_detection(pelvis @ fwd, rate, smoothing_s), t) / 1000.0
-    w = round(window_s * rate)
-    points = motion.tracked_points("POS")
-
-    def on_ground(point: str) -> np.ndarray:
-        if point not in points:
-            raise DataError(f"{motion_tsv}: tracked point {point}: missing (expected it for the foot events)")
-        xyz = gaps_filled(np.array(motion.xyz(point, "POS"), float) * factor, f"tracked point {point}")
-        z = smooth_for_detection(xyz @ up, rate, smoothing_s)
-        v = np.gradient(smooth_for_detection(xyz @ fwd, rate, smoothing_s), t) / 1000.0
-        return (z < np.percentile(z, 5) + floor_band_mm) & (np.abs(v) < slow_mps)
-
-    found = {}
-    for s in ("L", "R"):
-        thigh, knee = leg_angles_deg(filled(f"{s}_ILIAC"), filled(f"{s}_EPICONDYLE"), filled(f"{s}_MALLEOLUS"),
-                                     fwd, up)
-        th, kn = smooth_for_detection(thigh, rate, smoothing_s), smooth_for_detection(knee, rate, smoothing_s)
-        best = None
-        for p in _peaks(th, rate, 10.0):
-            k_peak = knee_peak_near(kn, p, w)
-            if best is None or kn[k_peak] > kn[best[1]]:
-                best = (p, k_peak)
-        if best is None:
-            raise DataError(f"{motion_tsv}: marker angles of leg {s}: expected a swing (thigh peak)")
-        onset, k_peak, end = swing_bounds(th, kn, best[0], w)
-        toe, heel = (on_ground(f.format(s=s.lower())) for f in foot_points)
-        before, after = np.flatnonzero(toe[:k_peak]), k_peak + np.flatnonzero(heel[k_peak:])
-        if not before.size or not after.size:
-            raise DataError(f"{motion_tsv}: foot markers of leg {s}: expected the foot on the ground before and "
-                            "after its crossing swing")
-        found[s] = {"leg": s, "onset_t_s": float(t[onset]), "end_t_s": float(t[end]),
-                    "duration_s": float(t[end] - t[onset]),
-                    "pelvis_speed_mps": float(speed[onset:end + 1].mean()), "knee_peak_deg": float(kn[k_peak]),
-                    "toe_off_t_s": float(t[before[-1]]), "heel_strike_t_s": float(t[after[0]])}
-    lead = min(found, key=lambda s: found[s]["onset_t_s"])
-    return {"leading": found[lead], "trailing": found["R" if lead == "L" else "L"]}
 
 
 def duration_rows(real: np.ndarray, synth: dict, subjects: str) -> pd.DataFrame:
