@@ -16,6 +16,7 @@ defaults:
   - rate: default
   - noise: default
   - real: default
+  - awinda: default
   - plot: default
   - _self_
   - experiment: null

@@ -23,6 +23,7 @@ from obstacle_phase.model.config import ModelConfig, TrainConfig
 from obstacle_phase.phase.config import PhaseConfig
 from obstacle_phase.search.config import GAConfig
 from obstacle_phase.sim.config import NoiseConfig, RateConfig, RealConfig
+from obstacle_phase.realimu.config import AwindaConfig
 from obstacle_phase.synth.config import SynthConfig
 
 #: the repository's conf/ folder (absolute: Hydra's initialize() breaks inside Snakemake script: rules)
@@ -219,6 +220,7 @@ class Config:
     rate: RateConfig = field(default_factory=RateConfig)
     noise: NoiseConfig = field(default_factory=NoiseConfig)
     real: RealConfig = field(default_factory=RealConfig)
+    awinda: AwindaConfig = field(default_factory=AwindaConfig)
     plot: PlotConfig = field(default_factory=PlotConfig)
 
     def __post_init__(self) -> None:
@@ -442,7 +444,7 @@ def load_config_object(overrides: list[str] | None = None) -> Config:
 
 #: stage sections with a ``conf/<section>/default.yaml`` group file (the data group's default is ``synthetic``)
 SECTIONS = ("data", "synth", "angles", "segment", "phase", "model", "train", "ga", "paper", "rate",
-            "noise", "real", "plot")
+            "noise", "real", "awinda", "plot")
 
 
 def default_group_yaml(section: str) -> str:
