@@ -13,7 +13,19 @@ normalisation and the output de-normalisation are constants inside it, as in the
 - ``obstacle_phase.source_sha256``: the digest of the ``model.pt`` it was exported from;
 - ``obstacle_phase.parity_max_abs_deg``: the largest difference to the torch model measured at export;
 - ``obstacle_phase.input_ranges``: JSON of the training input ranges ``predict`` checks against (``null``
-  for a model saved without them).
+  for a model saved without them);
+- ``obstacle_phase.sha256``: the checksum of everything else in the file, graph, weights and the other
+  metadata entries (:func:`~obstacle_phase.model.onnx_file.content_digest`).
+
+Loading checks the file as :meth:`Predictor.load <obstacle_phase.model.predictor.Predictor.load>` checks a
+model.pt (:func:`check_onnx_file`): the checksum must match (a flipped byte, a foreign graph under copied
+metadata, an edited metadata value are refused), every floating-point tensor the graph stores must be finite,
+every metadata entry must be present and valid (the shapes positive and equal to the graph's own input and
+output shapes, the model config and genome within their search space, the input ranges finite), the graph's
+inputs and output named as :data:`INPUT_NAMES` and :data:`OUTPUT_NAME`. Each refusal is one
+:class:`~obstacle_phase.errors.DataError` line naming the file. A file exported before the checksum was stored
+is refused with the command that exports it again. The file is read once: the bytes checked are the bytes
+onnxruntime runs.
 
 The export checks itself: the exported graph is run by onnxruntime on a batch of inputs beside torch, and
 a difference above ``tolerance_deg`` (1e-4 deg) is an error and no file is left behind (the file is written
@@ -47,6 +59,7 @@ import numpy as np
 from obstacle_phase.errors import DataError
 from obstacle_phase.model.checks import check_input_ranges
 from obstacle_phase.model.data import finish_prediction, prepare_inputs
+from obstacle_phase.model.onnx_file import OnnxFile
 from obstacle_phase.model.single import OneCrossing
 
 FORMAT = "obstacle_phase.onnx/1"
@@ -54,6 +67,13 @@ OPSET = 17
 INPUT_NAMES = ("ankle_height_mm", "pre_thigh_deg", "leg_length_mm")
 OUTPUT_NAME = "trajectories_deg"
 _KEY = "obstacle_phase."
+#: the metadata entries (after the ``obstacle_phase.`` prefix) an exported file carries, each required
+METADATA_KEYS = ("format", "shapes", "model_config", "genome", "meta", "source_sha256", "parity_max_abs_deg",
+                 "input_ranges", "sha256")
+#: the largest input or output window a file may declare, samples (the workflow's are 20-100)
+MAX_WINDOW_SAMPLES = 100_000
+#: the largest export parity difference a file may declare, deg (export refuses above its tolerance, 1e-4 deg)
+MAX_PARITY_DEG = 1e-2
 
 
 def _sha256(path: Path) -> str:
@@ -90,8 +110,14 @@ def export_onnx(model_path: Path | str, out_path: Path | str, tolerance_deg: flo
     from obstacle_phase.model.predictor import Predictor
 
     model_path, out_path = Path(model_path), Path(out_path)
+    if model_path.suffix.lower() == ".onnx":
+        raise DataError(f"{model_path}: is already an ONNX model; expected the model.pt it is exported from")
     if out_path.suffix.lower() != ".onnx":
         raise DataError(f"{out_path}: expected an output file ending in .onnx")
+    if out_path.is_dir():
+        raise DataError(f"{out_path}: is a folder; expected an output file ending in .onnx")
+    if out_path.exists() and model_path.exists() and out_path.resolve() == model_path.resolve():
+        raise DataError(f"{out_path}: is the input model itself; expected a new file")
     pred = Predictor.load(model_path)
     net = pred.net.eval()
     a, p, leg = _parity_inputs(pred.shapes)
@@ -132,7 +158,11 @@ def export_onnx(model_path: Path | str, out_path: Path | str, tolerance_deg: flo
             entry.key, entry.value = _KEY + k, v
         model.doc_string = (f"obstacle_phase trajectory predictor ({pred.genome.describe()}) exported from "
                             f"{model_path.name}; inputs in mm/deg, output (N, 2, L) thigh and knee in deg")
+        digest = OnnxFile(model.SerializeToString(), str(tmp), _KEY + "sha256").digest
+        entry = model.metadata_props.add()
+        entry.key, entry.value = _KEY + "sha256", digest
         onnx.save(model, str(tmp))
+        check_onnx_file(tmp.read_bytes(), str(out_path))  # what load() will check, on the bytes written
         os.replace(tmp, out_path)
     finally:
         if tmp.exists():
@@ -140,7 +170,7 @@ def export_onnx(model_path: Path | str, out_path: Path | str, tolerance_deg: flo
     return out_path
 
 
-def _session(path: Path, threads: int = 1, batch_one: bool = False):
+def _session(path: Path | bytes, threads: int = 1, batch_one: bool = False):
     """An onnxruntime ``InferenceSession`` on ``threads`` intra-op threads (one inter-op thread, sequential
     execution, every graph optimisation). ``batch_one``: the batch axis ``n`` fixed to 1, so the shape arithmetic of the dynamic
     axis (about a third of the exported graph's nodes) folds into constants at load time."""
@@ -154,7 +184,8 @@ def _session(path: Path, threads: int = 1, batch_one: bool = False):
     opts.log_severity_level = 3
     if batch_one:
         opts.add_free_dimension_override_by_name("n", 1)
-    return ort.InferenceSession(str(path), sess_options=opts, providers=["CPUExecutionProvider"])
+    source = path if isinstance(path, bytes) else str(path)
+    return ort.InferenceSession(source, sess_options=opts, providers=["CPUExecutionProvider"])
 
 
 class OnnxPredictor:
@@ -165,8 +196,9 @@ class OnnxPredictor:
     """
 
     def __init__(self, session, shapes: dict, model_cfg: dict, meta: dict, path: Path,
-                 input_ranges: dict | None = None):
+                 input_ranges: dict | None = None, data: bytes | None = None):
         self.session = session
+        self._data = data  # the checked bytes both InferenceSessions run (None: read from path)
         #: the training input ranges ``predict`` checks against (None: a file exported without them)
         self.input_ranges = check_input_ranges(input_ranges, str(path))
         self.shapes_dict = dict(shapes)
@@ -187,7 +219,7 @@ class OnnxPredictor:
         to the preallocated buffers of a :class:`~obstacle_phase.model.single.OneCrossing` (``run_with_iobinding``: no
         feed dict, no output allocation per call; the checks write the inputs straight into the bound
         buffers)."""
-        sess = _session(self.path, threads, batch_one=True)
+        sess = _session(self.path if self._data is None else self._data, threads, batch_one=True)
         one = OneCrossing(self.ankle_length, self.pre_length, self.out_length, self.input_ranges,
                           self.model_cfg["knee_adjust"], self.model_cfg["knee_blend_fraction"])
         binding = sess.io_binding()
@@ -198,38 +230,22 @@ class OnnxPredictor:
 
     @classmethod
     def load(cls, path: Path | str, threads: int = 1) -> OnnxPredictor:
-        """The predictor in ``path`` (written by :func:`export_onnx`), run on ``threads`` threads."""
+        """The predictor in ``path`` (written by :func:`export_onnx`), run on ``threads`` threads, after every
+        check of :func:`check_onnx_file` (one-line :class:`DataError` naming the file)."""
         path = Path(path)
         if not path.exists():
             raise FileNotFoundError(f"{path}: not found")
+        if path.is_dir():
+            raise DataError(f"{path}: is a folder; expected a .onnx file written by export_onnx")
+        data = path.read_bytes()
+        md = check_onnx_file(data, str(path))
         try:
-            session = _session(path, threads)
+            session = _session(data, threads)
         except Exception as exc:  # noqa: BLE001 - any unreadable file is reported as one line
             raise DataError(f"{path}: not an ONNX model ({type(exc).__name__}: "
                             f"{(str(exc).splitlines() or [''])[0][:200]})") from None
-        props = session.get_modelmeta().custom_metadata_map
-        fmt = props.get(_KEY + "format")
-        if fmt != FORMAT:
-            raise DataError(f"{path}: metadata {_KEY}format expected {FORMAT!r}, got {fmt!r} (export it with "
-                            "`obstacle-phase export-onnx MODEL.pt`)")
-        try:
-            shapes = json.loads(props[_KEY + "shapes"])
-            model_cfg = json.loads(props[_KEY + "model_config"])
-            meta = json.loads(props.get(_KEY + "meta", "{}"))
-            ranges = json.loads(props.get(_KEY + "input_ranges", "null"))
-            for k in ("ankle_length", "pre_length", "out_length"):
-                if int(shapes[k]) < 1:
-                    raise ValueError(k)
-            model_cfg["knee_adjust"] = bool(model_cfg["knee_adjust"])
-            model_cfg["knee_blend_fraction"] = float(model_cfg["knee_blend_fraction"])
-        except (KeyError, ValueError, TypeError) as exc:
-            raise DataError(f"{path}: metadata {_KEY}shapes/model_config expected JSON with ankle_length, "
-                            f"pre_length, out_length and knee_adjust, knee_blend_fraction; {type(exc).__name__}: "
-                            f"{exc}") from None
-        names = [i.name for i in session.get_inputs()]
-        if names != list(INPUT_NAMES):
-            raise DataError(f"{path}: graph inputs expected {list(INPUT_NAMES)}, got {names}")
-        pred = cls(session, shapes, model_cfg, meta, path, ranges)
+        _check_graph_io(session, md["shapes"], str(path))
+        pred = cls(session, md["shapes"], md["model_config"], md["meta"], path, md["input_ranges"], data)
         try:
             pred._bind_one(threads)
         except Exception as exc:  # noqa: BLE001 - a graph whose batch axis is not "n" (not written by export_onnx)
@@ -253,6 +269,93 @@ class OnnxPredictor:
         y = self.session.run(None, {INPUT_NAMES[0]: a, INPUT_NAMES[1]: p, INPUT_NAMES[2]: leg})[0]
         return finish_prediction(y, onset_knee_deg, self.model_cfg["knee_adjust"],
                                  self.model_cfg["knee_blend_fraction"], single)
+
+
+def _json_entry(md: dict, key: str, where: str, kind: type):
+    try:
+        value = json.loads(md[_KEY + key])
+    except ValueError as exc:
+        raise DataError(f"{where}: metadata {_KEY}{key}: expected JSON ({exc})") from None
+    if kind is not type(None) and not isinstance(value, kind):
+        raise DataError(f"{where}: metadata {_KEY}{key}: expected a JSON {kind.__name__}, got "
+                        f"{type(value).__name__}")
+    return value
+
+
+def check_onnx_file(data: bytes, where: str) -> dict:
+    """Every check of an exported file's bytes that needs no InferenceSession; returns the validated metadata
+    ``{"shapes", "model_config", "genome", "meta", "input_ranges"}`` (dicts; ``input_ranges`` may be None).
+
+    In this order: the protobuf is whole; :data:`FORMAT`; every entry of :data:`METADATA_KEYS` present and no
+    other ``obstacle_phase.`` entry; the checksum ``obstacle_phase.sha256`` equal to the file's
+    (:func:`~obstacle_phase.model.onnx_file.content_digest`); every floating-point tensor finite and inside
+    the file; the metadata values valid. :class:`DataError` (one line starting with ``where``) otherwise.
+    """
+    from obstacle_phase.config_base import from_dict, to_dict
+    from obstacle_phase.errors import ConfigError
+    from obstacle_phase.model.config import ModelConfig
+    from obstacle_phase.model.genome import from_dict as genome_from_dict
+
+    f = OnnxFile(data, where, _KEY + "sha256")
+    md = f.metadata
+    fmt = md.get(_KEY + "format")
+    if fmt != FORMAT:
+        raise DataError(f"{where}: metadata {_KEY}format expected {FORMAT!r}, got {fmt!r} (export it with "
+                        "`obstacle-phase export-onnx MODEL.pt`)")
+    if _KEY + "sha256" not in md:
+        raise DataError(f"{where}: metadata {_KEY}sha256 missing (exported before checksums were stored); "
+                        "expected a checked file: export it again with `obstacle-phase export-onnx MODEL.pt`")
+    missing = [k for k in METADATA_KEYS if _KEY + k not in md]
+    unexpected = sorted(k for k in md if k.startswith(_KEY) and k[len(_KEY):] not in METADATA_KEYS)
+    if missing or unexpected:
+        what = f"missing {[_KEY + k for k in missing]}" if missing else f"unexpected {unexpected}"
+        raise DataError(f"{where}: metadata: expected the entries {_KEY}{{{', '.join(METADATA_KEYS)}}}, {what}")
+    if md[_KEY + "sha256"] != f.digest:
+        raise DataError(f"{where}: metadata {_KEY}sha256 does not match the file's contents (a changed byte in the "
+                        "graph, a weight or a metadata entry); expected an undamaged file: export it again")
+    for name, values in f.tensors():
+        if values is not None and values.size and not np.all(np.isfinite(values)):
+            raise DataError(f"{where}: tensor {name!r} holds NaN/inf weights; expected finite weights")
+    shapes = _json_entry(md, "shapes", where, dict)
+    if set(shapes) != {"ankle_length", "pre_length", "out_length"} or not all(
+            type(v) is int and 1 <= v <= MAX_WINDOW_SAMPLES for v in shapes.values()):
+        raise DataError(f"{where}: metadata {_KEY}shapes: expected {{ankle_length, pre_length, out_length}} as "
+                        f"integers in [1, {MAX_WINDOW_SAMPLES}] samples, got {shapes!r}")
+    raw_cfg = _json_entry(md, "model_config", where, dict)
+    try:
+        cfg = from_dict(ModelConfig, raw_cfg)
+        genome = genome_from_dict(_json_entry(md, "genome", where, dict), cfg)
+    except ConfigError as exc:
+        raise DataError(f"{where}: metadata {_KEY}model_config/genome: {' '.join(str(exc).split())}") from None
+    meta = _json_entry(md, "meta", where, dict)
+    ranges = check_input_ranges(_json_entry(md, "input_ranges", where, type(None)), f"{where}: metadata")
+    source = md[_KEY + "source_sha256"]
+    if len(source) != 64 or any(c not in "0123456789abcdef" for c in source):
+        raise DataError(f"{where}: metadata {_KEY}source_sha256: expected 64 hex digits, got {source[:80]!r}")
+    try:
+        parity = float(md[_KEY + "parity_max_abs_deg"])
+    except ValueError:
+        parity = float("nan")
+    if not 0.0 <= parity <= MAX_PARITY_DEG:
+        raise DataError(f"{where}: metadata {_KEY}parity_max_abs_deg: expected a number in [0, {MAX_PARITY_DEG:g}] "
+                        f"deg, got {md[_KEY + 'parity_max_abs_deg'][:80]!r}")
+    return {"shapes": shapes, "model_config": to_dict(cfg), "genome": genome.to_dict(), "meta": meta,
+            "input_ranges": ranges}
+
+
+def _check_graph_io(session, shapes: dict, where: str) -> None:
+    """The InferenceSession's inputs and output are the exported ones: names, float32, shapes (batch axis ``n``) those
+    of the metadata."""
+    want_in = [["n", shapes["ankle_length"]], ["n", shapes["pre_length"]], ["n"]]
+    got_in = [(i.name, i.type, list(i.shape)) for i in session.get_inputs()]
+    if got_in != [(n, "tensor(float)", s) for n, s in zip(INPUT_NAMES, want_in, strict=True)]:
+        raise DataError(f"{where}: graph inputs expected {list(INPUT_NAMES)} as float32 of shapes {want_in} (the "
+                        f"metadata's), got {[(n, s) for n, _, s in got_in]}")
+    want_out = ["n", 2, shapes["out_length"]]
+    got_out = [(o.name, o.type, list(o.shape)) for o in session.get_outputs()]
+    if got_out != [(OUTPUT_NAME, "tensor(float)", want_out)]:
+        raise DataError(f"{where}: graph output expected {OUTPUT_NAME} as float32 of shape {want_out} (the "
+                        f"metadata's), got {[(n, s) for n, _, s in got_out]}")
 
 
 def load_predictor(path: Path | str):
