@@ -132,14 +132,10 @@ max_gap_s: 1.0
 # timestamps (obstacle_phase.phase.stream.SampleGate): a sample more than this after the last accepted one is
 # rejected as a bad time (5 periods at 25 Hz, a third of a crossing swing), s
 max_forward_gap_s: 0.2
-# a clock going back by more than this (longer than any crossing swing) is a restart: a new stream, s
-restart_backward_s: 1.0
-# this many consecutive rejected samples that follow each other plausibly are a clock that jumped: the newest
-# starts a new stream
+# a rejected time is one rejected sample; this many rejected samples that follow each other plausibly (each 0
+# < dt <= max_forward_gap_s after the one before) are a clock that restarted or jumped: the newest starts a
+# new stream
 timing_confirm_samples: 2
-# whatever the timestamps, at most this many consecutive samples are held on bad times (then the next finite
-# time starts a new stream)
-max_held_samples: 4
 # raw samples kept per swing (preallocated; when full, every other sample is dropped)
 max_swing_samples: 2048
 # progress never decreases within a swing

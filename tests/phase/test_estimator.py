@@ -81,7 +81,7 @@ def test_a_bad_sample_is_reported_and_leaves_the_estimate_unchanged(est, bad):
 
 @pytest.mark.parametrize("dt", [0.0, -0.01, -0.9])
 def test_repeated_or_backwards_time_is_rejected(est, dt):
-    # (back by more than restart_backward_s is a restart, a new stream: tests/phase/test_timestamps.py)
+    # (a clock that goes back and on from there is a restart, a new stream: tests/phase/test_timestamps.py)
     t, y, _ = P.stream(PROF)
     est.reset()
     for a, b in zip(t[:60], y[:60]):

@@ -183,14 +183,10 @@ class PhaseConfig:
     max_forward_gap_s: float = param(0.2, doc="timestamps (obstacle_phase.phase.stream.SampleGate): a sample "
                                      "more than this after the last accepted one is rejected as a bad time (5 "
                                      "periods at 25 Hz, a third of a crossing swing), s", gt=0.0, le=1e6)
-    restart_backward_s: float = param(1.0, doc="a clock going back by more than this (longer than any crossing "
-                                      "swing) is a restart: a new stream, s", gt=0.0, le=1e6)
-    timing_confirm_samples: int = param(2, doc="this many consecutive rejected samples that follow each other "
-                                        "plausibly are a clock that jumped: the newest starts a new stream",
-                                        ge=1, le=_MAX_N)
-    max_held_samples: int = param(4, doc="whatever the timestamps, at most this many consecutive samples are "
-                                  "held on bad times (then the next finite time starts a new stream)", ge=0,
-                                  le=_MAX_N)
+    timing_confirm_samples: int = param(2, doc="a rejected time is one rejected sample; this many rejected "
+                                        "samples that follow each other plausibly (each 0 < dt <= "
+                                        "max_forward_gap_s after the one before) are a clock that restarted or "
+                                        "jumped: the newest starts a new stream", ge=1, le=_MAX_N)
     max_swing_samples: int = param(2048, doc="raw samples kept per swing (preallocated; when full, every other "
                                    "sample is dropped)", ge=16, le=10_000_000)
     monotone: bool = param(True, doc="progress never decreases within a swing")

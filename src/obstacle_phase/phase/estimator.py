@@ -45,8 +45,8 @@ What each parameter does (fields of :class:`PhaseConfig`; why each value, by mea
 - Onset (:mod:`obstacle_phase.phase.onset`): ``onset_*`` fields; a false onset restarts the search when the
   recent samples fall ``restart_drop_deg`` (or the noise level) below the start before progress
   ``restart_max_progress``.
-- Samples and timestamps: ``max_abs_thigh_deg``, ``max_gap_s``, ``max_forward_gap_s``, ``restart_backward_s``,
-  ``timing_confirm_samples``, ``max_held_samples``; references outside
+- Samples and timestamps: ``max_abs_thigh_deg``, ``max_gap_s``, ``max_forward_gap_s``,
+  ``timing_confirm_samples``; references outside
   ``reference_{thigh,knee}_{min,max}_deg`` are refused at construction; ``monotone`` keeps progress from
   decreasing within a swing.
 

@@ -6,26 +6,32 @@ rejected (the estimator holds its last good estimate and reports why) or starts 
 forgets its swing, as after ``reset()``, and uses the sample as the first of the new stream). The paper's
 estimator, the baselines and the tracker all call it, so every method rejects the same samples.
 
-Timestamps (one far-future timestamp used to be accepted, end the swing, and from then on every real
-sample was "time not increasing": the knee command froze until ``reset()``):
+Timestamps: a bad timestamp is ONE rejected sample, never a new clock; only a clock that restarted or
+jumped, and goes on from its new time, starts a new stream (the safety contract of ``docs/control.md``):
 
-- a sample ``dt`` after the last accepted one with ``0 < dt <= max_forward_gap_s`` is used;
-- a forward jump beyond ``max_forward_gap_s`` (default 0.2 s: 5 periods at 25 Hz, the slowest rate of the paper,
-  30 at 150 Hz, and about a third of a crossing swing, 0.4-0.8 s: no within-swing gap of a working stream is
-  that long, and a prediction across a longer one would be a guess) is rejected as a bad timestamp, and so is
-  a repeated or slightly earlier time;
-- a clock that goes back by more than ``restart_backward_s`` (default 1 s, longer than any crossing swing) has
-  restarted: the sample starts a new stream at once;
-- a rejected timestamp is remembered: when ``timing_confirm_samples`` consecutive rejected samples follow each
-  other plausibly (each ``0 < dt <= max_forward_gap_s`` after the previous one), the clock itself has jumped
-  (a long dropout, a clock reset by less than a swing) and the newest of them starts a new stream. A single
-  outlier (1e30 s, +1000 s) is only one rejected sample: the next real one follows the last accepted sample;
-- whatever the timestamps, after ``max_held_samples`` consecutive timing rejections the next sample with a
-  finite time starts a new stream, so no sequence of timestamps freezes the output for more than that many
-  samples (at 25 Hz, default 4 samples = 0.16 s; at 150 Hz 27 ms).
-
-A non-finite time, a non-finite or implausible angle (``|thigh| > max_abs_thigh_deg``) is rejected and leaves
-the gate's state alone: such a sample carries no time to judge.
+- a sample ``dt`` after the last accepted one with ``0 < dt <= max_forward_gap_s`` is used (default 0.2 s: 5
+  periods at 25 Hz, the slowest rate of the paper, 30 at 150 Hz, and about a third of a crossing swing, 0.4-0.8
+  s: no within-swing gap of a working stream is that long, and a prediction across a longer one would be a
+  guess);
+- a non-finite, repeated, earlier or far-ahead (beyond ``max_forward_gap_s``) time is a rejected sample: the
+  gate's clock stays where it was, so the next real sample follows the last accepted one (one sample stamped
+  1e30 s, +1000 s or 0 s, or any number of repeated times, costs those samples and nothing else);
+- a rejected time starts a *candidate clock*; when ``timing_confirm_samples`` rejected samples follow each
+  other plausibly (each ``0 < dt <= max_forward_gap_s`` after the previous one of the same candidate), the
+  clock itself has restarted or jumped (a reboot, a clock reset, a long dropout) and the newest of them starts
+  a new stream (a clock that is behind the last accepted sample by at most ``max_forward_gap_s``, after an
+  accepted sample that was stamped a little ahead or a small clock correction, is not a restart: it is waited
+  for, at most that long, and goes on as the same stream). Up to :data:`CANDIDATE_CLOCKS` candidates are followed at once (a new one replaces the least
+  confirmed, oldest first), so a restarted clock is found even when up to ``CANDIDATE_CLOCKS - 1`` outliers
+  come between its samples. Hence no sequence of timestamps freezes the output for good: from any state, a
+  clean stretch (each sample ``0 < dt <= max_forward_gap_s`` after the one before) is used from its
+  ``timing_confirm_samples``-th sample on, or, when it starts at most ``max_forward_gap_s`` behind the last
+  accepted sample, once it has passed that sample's time;
+- a sample with a good time and a bad value (non-finite, or ``|thigh| > max_abs_thigh_deg``) is rejected, but
+  its time, when it follows the clock plausibly, moves the clock on (:attr:`SampleGate.clock_t`): a dropout of
+  values with a running clock is not a time jump, and the first good sample after it is used however long the
+  dropout was (the methods' own ``max_gap_s`` decides whether their swing survives it). A sample whose time is
+  not a number carries no time: it leaves the gate's state alone.
 """
 
 from __future__ import annotations
@@ -37,39 +43,48 @@ import numpy as np
 
 #: what :meth:`SampleGate.check` says about a sample
 ACCEPT, REJECT, NEW_STREAM = 0, 1, 2
+#: candidate clocks followed at once (see module)
+CANDIDATE_CLOCKS = 4
 
 
 class SampleGate:
     """The shared sample validation (see module). ``check`` never raises.
 
     Parameters (the :class:`~obstacle_phase.phase.config.PhaseConfig` fields of the same names):
-    max_abs_thigh_deg, max_forward_gap_s, restart_backward_s, timing_confirm_samples, max_held_samples.
+    max_abs_thigh_deg, max_forward_gap_s, timing_confirm_samples.
+
+    Attributes: ``last_t`` (time of the last accepted sample, s; -inf since reset), ``clock_t`` (the latest
+    time the clock is known to have reached: ``last_t``, or later by the good times of samples rejected for
+    their values), ``jump_s`` (on NEW_STREAM: the new time minus the old ``last_t``, s; negative: a restart).
     """
 
-    __slots__ = ("_cand_n", "_cand_t", "_held", "last_t", "max_abs_deg", "max_forward_gap_s", "max_held_samples",
-                 "restart_backward_s", "timing_confirm_samples")
+    __slots__ = ("_cand_n", "_cand_t", "_n_cand", "clock_t", "jump_s", "last_t", "max_abs_deg",
+                 "max_forward_gap_s", "timing_confirm_samples")
 
     def __init__(self, max_abs_thigh_deg: float = 180.0, max_forward_gap_s: float = 0.2,
-                 restart_backward_s: float = 1.0, timing_confirm_samples: int = 2, max_held_samples: int = 4):
+                 timing_confirm_samples: int = 2):
         self.max_abs_deg = float(max_abs_thigh_deg)
         self.max_forward_gap_s = float(max_forward_gap_s)
-        self.restart_backward_s = float(restart_backward_s)
         self.timing_confirm_samples = int(timing_confirm_samples)
-        self.max_held_samples = int(max_held_samples)
+        self._cand_t = [math.nan] * CANDIDATE_CLOCKS
+        self._cand_n = [0] * CANDIDATE_CLOCKS
         self.reset()
 
     @classmethod
     def from_config(cls, c) -> SampleGate:
-        return cls(c.max_abs_thigh_deg, c.max_forward_gap_s, c.restart_backward_s, c.timing_confirm_samples,
-                   c.max_held_samples)
+        return cls(c.max_abs_thigh_deg, c.max_forward_gap_s, c.timing_confirm_samples)
 
     def reset(self) -> None:
         """A new stream: the next sample with a finite time is accepted whatever its time."""
-        #: time of the last accepted sample, s (-inf: none since reset)
         self.last_t = -math.inf
-        self._cand_t = math.nan
-        self._cand_n = 0
-        self._held = 0
+        self.clock_t = -math.inf
+        self.jump_s = 0.0
+        self._clear_candidates()
+
+    def _clear_candidates(self) -> None:
+        self._n_cand = 0
+        for j in range(CANDIDATE_CLOCKS):
+            self._cand_n[j] = 0
 
     def check(self, t_s, thigh_deg) -> tuple[float, float, int, str]:
         """``(t, v, action, reason)``: ``action`` is ACCEPT, REJECT (``reason`` says why) or NEW_STREAM (the
@@ -82,41 +97,64 @@ class SampleGate:
             return 0.0, 0.0, REJECT, "sample is not a number"
         if not math.isfinite(t):
             return t, v, REJECT, "time is not finite"
-        if not math.isfinite(v):
-            return t, v, REJECT, "thigh angle is not finite"
-        if abs(v) > self.max_abs_deg:
-            return t, v, REJECT, f"|thigh angle| above {self.max_abs_deg:g} deg"
         last = self.last_t
         dt = t - last
+        if not (math.isfinite(v) and abs(v) <= self.max_abs_deg):
+            dc = t - self.clock_t
+            if 0.0 < dc <= self.max_forward_gap_s:  # a good time: the clock runs on through a value dropout
+                self.clock_t = t
+            if not math.isfinite(v):
+                return t, v, REJECT, "thigh angle is not finite"
+            return t, v, REJECT, f"|thigh angle| above {self.max_abs_deg:g} deg"
         if 0.0 < dt <= self.max_forward_gap_s or last == -math.inf:
             self._accept(t)
             return t, v, ACCEPT, ""
-        if dt < -self.restart_backward_s:
+        if dt > 0.0 and 0.0 < t - self.clock_t <= self.max_forward_gap_s:  # after a dropout of values
             self._accept(t)
-            return t, v, NEW_STREAM, f"clock went back {-dt:.3g} s (a restart): new stream"
-        # a timing problem: a plausible run of such samples is a clock that jumped, not outliers
-        dc = t - self._cand_t
-        if self._cand_n > 0 and 0.0 < dc <= self.max_forward_gap_s:
-            self._cand_n += 1
-        else:
-            self._cand_n = 1
-        self._cand_t = t
-        self._held += 1
-        if self._cand_n >= self.timing_confirm_samples:
+            return t, v, ACCEPT, ""
+        return self._timing(t, v, dt)
+
+    def _timing(self, t: float, v: float, dt: float) -> tuple[float, float, int, str]:
+        """A rejected time: one more sample of the candidate clock it follows plausibly, or a new candidate."""
+        gap = self.max_forward_gap_s
+        ct, cn = self._cand_t, self._cand_n
+        best = -1
+        for j in range(self._n_cand):  # the plausible candidate with the most samples
+            dc = t - ct[j]
+            if 0.0 < dc <= gap and (best < 0 or cn[j] > cn[best]):
+                best = j
+        if best < 0:
+            if self._n_cand < CANDIDATE_CLOCKS:
+                best = self._n_cand
+                self._n_cand += 1
+            else:  # replace the least confirmed candidate (the first of them: the oldest)
+                best = min(range(CANDIDATE_CLOCKS), key=cn.__getitem__)
+                # keep the newest candidates at the end: the replaced slot moves there
+                del ct[best]
+                del cn[best]
+                ct.append(math.nan)
+                cn.append(0)
+                best = CANDIDATE_CLOCKS - 1
+            cn[best] = 0
+        cn[best] += 1
+        ct[best] = t
+        if cn[best] >= self.timing_confirm_samples and not -gap <= dt <= 0.0:
+            self.jump_s = dt
             self._accept(t)
+            if dt < 0.0:
+                return t, v, NEW_STREAM, f"clock went back {-dt:.3g} s and went on from there (a restart): new stream"
             return t, v, NEW_STREAM, f"clock jumped {dt:.3g} s and went on from there: new stream"
-        if self._held > self.max_held_samples:
-            self._accept(t)
-            return t, v, NEW_STREAM, f"{self._held - 1} samples held on bad times: new stream"
         if dt > 0.0:
             return t, v, REJECT, f"time jumped {dt:.3g} s (more than max_forward_gap_s)"
-        return t, v, REJECT, "time not increasing"
+        if dt == 0.0:
+            return t, v, REJECT, "time not increasing (repeated)"
+        return t, v, REJECT, f"time not increasing (back {-dt:.3g} s)"
 
     def _accept(self, t: float) -> None:
         self.last_t = t
-        self._cand_t = math.nan
-        self._cand_n = 0
-        self._held = 0
+        self.clock_t = t
+        if self._n_cand:
+            self._clear_candidates()
 
 
 class SwingBuffer:
