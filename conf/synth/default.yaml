@@ -370,3 +370,16 @@ pelvis_smoothing_s: 0.04
 support_transfer_share_of_swing: 0.3
 # time step of the internal simulation grid (markers and IMU are sampled from it)
 sim_dt_s: 0.001
+solve:
+  enabled: false
+  sole_clearance_min_mm: 20.0
+  outside_margin_mm: 10.0
+  pelvis_cost_deg2: 1.0
+  tilt_scale_share: 0.5
+  thigh_offset_max_deg: 15.0
+  knee_offset_max_deg: 20.0
+  pelvis_shift_max_mm: 150.0
+  pelvis_min_speed_mps: 0.1
+  grid_step: 4
+  full_grid_tolerance_mm: 2.0
+  max_iterations: 60

@@ -8,10 +8,58 @@ documented as such.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from itertools import pairwise
 
 from obstacle_phase.config_base import check, param, validate
+
+
+@dataclass
+class SolveConfig:
+    """The crossing swing's clearance solve (``obstacle_phase.synth.swing_solve``): its constraints, the
+    costs of its free parts and their bounds. Every value here is a modelling choice."""
+
+    enabled: bool = param(
+        False, doc="solve each crossing swing for clearance (refusing a trial it cannot clear); off: the drawn "
+                   "curves on the planned pelvis, whose feet may pass through the obstacle")
+    sole_clearance_min_mm: float = param(
+        20.0, ge=0.0, le=1000.0,
+        doc="the whole sole (heel-toe line) passes at least this far above the obstacle's top, mm")
+    outside_margin_mm: float = param(
+        10.0, ge=0.0, le=1000.0,
+        doc="toe, heel and malleolus stay at least this far outside the obstacle's side-view box at every "
+            "instant, mm")
+    pelvis_cost_deg2: float = param(
+        1.0, gt=0.0, le=1e6,
+        doc="cost of a 50 mm pelvis shift (or a tilt change of tilt_scale_share) in the objective's units: "
+            "mean squared change of hip and knee curves, deg^2")
+    tilt_scale_share: float = param(
+        0.5, gt=0.0, le=10.0,
+        doc="the pelvic tilt's amplitude change that costs pelvis_cost_deg2, share of the configured tilt")
+    thigh_offset_max_deg: float = param(
+        15.0, ge=0.0, le=90.0,
+        doc="bound of the mid-swing hip-angle offset, deg")
+    knee_offset_max_deg: float = param(
+        20.0, ge=0.0, le=90.0,
+        doc="bound of the mid-swing knee-angle offset, deg")
+    pelvis_shift_max_mm: float = param(
+        150.0, ge=0.0, le=1000.0,
+        doc="bound of each of the pelvis's forward shifts over the swing (symmetric and antisymmetric), mm")
+    pelvis_min_speed_mps: float = param(
+        0.1, ge=0.0, le=10.0,
+        doc="the pelvis keeps moving forward at least this fast over the swing, m/s")
+    grid_step: int = param(
+        4, ge=1, le=100,
+        doc="the solve evaluates every grid_step-th sample of the simulation grid (checked on all of them)")
+    full_grid_tolerance_mm: float = param(
+        2.0, ge=0.0, le=100.0,
+        doc="on the full grid the toe clearance may fall this much short of the target the coarse solve met, mm")
+    max_iterations: int = param(
+        60, ge=1, le=10000,
+        doc="iterations of each SLSQP start")
+
+    def __post_init__(self) -> None:
+        validate(self, "synth.solve")
 
 
 @dataclass
@@ -457,6 +505,8 @@ class SynthConfig:
     sim_dt_s: float = param(
         0.001, gt=0.0, le=600.0,
         doc="time step of the internal simulation grid (markers and IMU are sampled from it)")
+    #: the crossing swing's clearance solve
+    solve: SolveConfig = field(default_factory=SolveConfig)
 
 
     def __post_init__(self) -> None:

@@ -876,50 +876,182 @@ def _template_share_at_deg(knots_deg: np.ndarray, value_deg: float, share_max: f
     return float(u[above[0]]) if above.size else float(share_max)
 
 
-def _template_curve_deg(knots_deg: np.ndarray, uw: np.ndarray, gain: float) -> np.ndarray:
-    """The template at warped time ``uw``, its excursion from its starting value times ``gain``, deg."""
-    spline = CubicSpline(np.linspace(0.0, 1.0, len(knots_deg)), knots_deg)
+def _template_curve_deg(knots_deg: np.ndarray, uw: np.ndarray, gain: float,
+                        spline: CubicSpline | None = None) -> np.ndarray:
+    """The template at warped time ``uw``, its excursion from its starting value times ``gain``, deg
+    (``spline``: the knots' spline, when the caller keeps it)."""
+    if spline is None:
+        spline = CubicSpline(np.linspace(0.0, 1.0, len(knots_deg)), knots_deg)
     return knots_deg[0] + gain * (spline(uw) - knots_deg[0])
 
 
 def _solve_crossing_swing(sw: _Swing, ts: np.ndarray, idx: np.ndarray, pelvis: np.ndarray, legs: dict,
                           cfg: SynthConfig, body: _Body, an_s: np.ndarray, bounds: tuple) -> dict:
-    """Fill the trailing swing's thigh and knee from the real-crossing templates (see module docstring).
+    """Fill a crossing swing's thigh and knee from the real-crossing templates, solved so that the foot clears.
+
+    The joint curves follow the templates (see module docstring, :func:`_crossing_curves`); the swing's free
+    parts (a change of the timing shift, small offsets of thigh and knee, the pelvic tilt's amplitude, the
+    pelvis's forward path over the swing; :class:`~obstacle_phase.synth.swing_solve.CrossingFreeParts`) are
+    solved (:func:`obstacle_phase.synth.swing_solve.solve_crossing`) so that toe, heel and malleolus stay
+    outside the obstacle's box with the drawn toe clearance, the joint curves as close to the drawn ones as
+    that allows. The pelvis and the other leg's stance angles over the swing are updated in place.
+    Raises :class:`~obstacle_phase.synth.swing_solve.ClearanceError` when no solution clears.
+    """
+    from obstacle_phase.synth.swing_solve import solve_crossing
+
+    ctx = _CrossingContext.of(sw, ts, idx, pelvis, legs, cfg, body, an_s, bounds)
+    free, ev, info = solve_crossing(ctx, sw, cfg)
+    th, ka, an = legs[sw.leg]["theta"], legs[sw.leg]["kappa"], legs[sw.leg]["ankle"]
+    th[idx], ka[idx], an[idx] = ev.thigh_rad, ev.knee_rad, ev.ankle_rad
+    legs["pelvic_tilt"][idx] += ev.tilt_rad
+    pelvis[idx] = ev.pelvis_xz
+    # the other leg stands over the swing: its angles follow the moved pelvis (its ankle stays put)
+    if free.pelvis_shift_mm or free.pelvis_skew_mm:
+        _restand(legs["R" if sw.leg == "L" else "L"], pelvis, idx, body)
+    heel, toe, ankle = ev.heel_xz, ev.toe_xz, ev.ankle_xz
+    toe_c, foot_c = _clearance(heel, toe, sw.box)
+    x0, x1, h = sw.box
+    gap_x = np.maximum(np.maximum(x0 - ankle[:, 0], ankle[:, 0] - x1), 0.0)
+    malleolus_mm = float(np.min(np.hypot(gap_x, np.maximum(ankle[:, 1] - h, 0.0))))
+    from obstacle_phase.synth.swing_solve import foot_box_distance_mm
+
+    info.setdefault("foot_box_distance_mm", foot_box_distance_mm(ankle, heel, toe, sw.box))
+    reach_max = body.reach_mm(np.deg2rad(cfg.stance_knee_min_deg))
+    stretch = float(np.max(np.hypot(*(ankle - ev.pelvis_xz).T)) / reach_max)
+    th_s, ka_s = ev.thigh_rad, ev.knee_rad
+    return {"thigh_range_deg": float(np.rad2deg(th_s.max() - th_s.min())), "toe_clearance_mm": toe_c,
+            "foot_clearance_mm": foot_c,
+            "peak_thigh_deg": float(np.rad2deg(th_s.max())), "peak_knee_deg": float(np.rad2deg(ka_s.max())),
+            "swing_s": sw.t_land_s - sw.t_off_s, "min_toe_height_mm": float(toe[:, 1].min()),
+            "peak_ankle_z_mm": float(ankle[:, 1].max()), "stretch": stretch,
+            "malleolus_obstacle_mm": malleolus_mm,
+            "t_knee_peak_s": float(ts[np.argmax(ka_s)]), "t_thigh_peak_s": float(ts[np.argmax(th_s)]),
+            **info}
+
+
+def _restand(leg: dict, pelvis: np.ndarray, idx: np.ndarray, body: _Body) -> None:
+    """A stance leg's angles over ``idx`` by inverse kinematics from the (moved) pelvis to its ankle, its
+    foot's pitch kept (in place)."""
+    st = leg["stance_ankle_xz"][idx]
+    on = np.isfinite(st[:, 0])
+    sel = idx[on]
+    pitch = leg["theta"][sel] - leg["kappa"][sel] + leg["ankle"][sel]
+    th, ka = inverse_kinematics(pelvis[sel], st[on], body.thigh_mm, body.shank_mm)
+    leg["theta"][sel], leg["kappa"][sel] = th, ka
+    leg["ankle"][sel] = pitch - (th - ka)
+
+
+@dataclass
+class _CrossingContext:
+    """What a crossing swing's curves are built from: the swing's grid, its stance boundary states, the
+    pelvis over it and the other (stance) leg's ankle, the templates at the obstacle's height."""
+
+    sw: _Swing
+    ts: np.ndarray
+    u: np.ndarray
+    pelvis_xz: np.ndarray
+    stance_ankle_xz: np.ndarray
+    stance_len_mm: np.ndarray
+    an_s: np.ndarray
+    bounds: tuple
+    knee_knots: np.ndarray
+    thigh_knots: np.ndarray
+    u_off: float
+    stance_rise_deg: float
+    body: _Body
+    cfg: SynthConfig
+    knee_spline: CubicSpline | None = None
+    thigh_spline: CubicSpline | None = None
+    #: the grid step, s
+    dt_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name, knots in (("knee_spline", self.knee_knots), ("thigh_spline", self.thigh_knots)):
+            if getattr(self, name) is None:
+                setattr(self, name, CubicSpline(np.linspace(0.0, 1.0, len(knots)), knots))
+
+    @classmethod
+    def of(cls, sw, ts, idx, pelvis, legs, cfg, body, an_s, bounds) -> _CrossingContext:
+        dt = cfg.sim_dt_s
+        b_th0 = bounds[0]
+        b_ka0 = bounds[2]
+        th = legs[sw.leg]["theta"]
+        t0, t1 = ts[0], ts[-1]
+        knee_knots, thigh_knots = crossing_templates_deg(cfg, sw.box[2])
+        # the template runs from the thigh minimum. Where the stance already passed it (thigh rising at
+        # toe-off: the lead limb, whose heel rise starts from standing), the swing takes up the template from
+        # where its knee has the flexion the stance leaves at toe-off; where the thigh is still extending at
+        # toe-off (the trailing limb), the template starts at toe-off
+        u_off = (_template_share_at_deg(knee_knots, float(np.rad2deg(b_ka0[0])), cfg.crossing_toe_off_share_max)
+                 if b_th0[1] > 0 else 0.0)
+        rise = 0.0
+        if u_off > 0:
+            i0 = int(idx[0])
+            lo = max(0, i0 - round(cfg.lead_heel_rise_share_of_cycle * (t1 - t0) / cfg.swing_share_of_cycle / dt))
+            rise = float(np.rad2deg(th[i0] - np.nanmin(th[lo:i0 + 1])))
+        other = legs["R" if sw.leg == "L" else "L"]
+        st = other["stance_ankle_xz"][idx].copy()
+        pel = pelvis[idx].copy()
+        # where the other foot is not on the ground (never inside a crossing swing) keep the pelvis as it is
+        length = np.where(np.isfinite(st[:, 0]), np.hypot(*(pel - st).T), np.nan)
+        return cls(sw, ts, (ts - t0) / (t1 - t0), pel, st, length, an_s, bounds, knee_knots, thigh_knots,
+                   u_off, rise, body, cfg, dt_s=dt)
+
+    def sub(self, step: int) -> _CrossingContext:
+        """The same context on every ``step``-th sample (ends kept) for a faster solve."""
+        k = np.unique(np.r_[np.arange(0, len(self.ts), step), len(self.ts) - 1])
+        return _CrossingContext(self.sw, self.ts[k], self.u[k], self.pelvis_xz[k], self.stance_ankle_xz[k],
+                                self.stance_len_mm[k], self.an_s[k], self.bounds, self.knee_knots,
+                                self.thigh_knots, self.u_off, self.stance_rise_deg, self.body, self.cfg,
+                                self.knee_spline, self.thigh_spline, step * self.dt_s)
+
+
+@dataclass
+class _CrossingCurves:
+    """One evaluation of a crossing swing: joint curves (rad), tilt, pelvis and foot points (mm)."""
+
+    thigh_rad: np.ndarray
+    knee_rad: np.ndarray
+    ankle_rad: np.ndarray
+    tilt_rad: np.ndarray
+    pelvis_xz: np.ndarray
+    ankle_xz: np.ndarray
+    heel_xz: np.ndarray
+    toe_xz: np.ndarray
+
+
+def _crossing_curves(ctx: _CrossingContext, timing_shift: float, thigh_offset_deg: float,
+                     knee_offset_deg: float, tilt_scale: float, pelvis_shift_mm: tuple[float, float],
+                     floor: bool = True) -> _CrossingCurves:
+    """A crossing swing's curves for given free parts (see :func:`_solve_crossing_swing`).
 
     Each joint follows the template (its excursion from the template's start times the swing's gain) on a
-    time warped by the swing's timing shift, starting from the toe-off stance state (the knee: its
-    difference fading out over ``crossing_end_share_of_swing``) and fading to the landing stance state over
-    the same share at the end; C2 quintics join the stance states over ``crossing_blend_share_of_swing``.
-    The foot follows by forward kinematics: its clearance is measured, not imposed.
+    time warped by ``timing_shift``, starting from the toe-off stance state (the knee: its difference fading
+    out over ``crossing_end_share_of_swing``) and fading to the landing stance state over the same share at
+    the end; C2 quintics join the stance states over ``crossing_blend_share_of_swing``. ``thigh_offset_deg``
+    and ``knee_offset_deg`` add a C2 bump peaking mid-swing (zero with zero rates at both ends); the pelvic
+    tilt is ``tilt_scale`` times the configured one; the pelvis moves forward by ``pelvis_shift_mm`` times
+    a symmetric and an antisymmetric C2 bump, its height following the stance leg at its own length (an
+    inverted pendulum over the other foot).
     """
-    dt = cfg.sim_dt_s
-    b_th0, b_th1, b_ka0, b_ka1 = bounds
-    th, ka, an = legs[sw.leg]["theta"], legs[sw.leg]["kappa"], legs[sw.leg]["ankle"]
+    sw, cfg, body, ts, u = ctx.sw, ctx.cfg, ctx.body, ctx.ts, ctx.u
+    b_th0, b_th1, b_ka0, b_ka1 = ctx.bounds
     t0, t1 = ts[0], ts[-1]
-    u = (ts - t0) / (t1 - t0)
-    uw = u + sw.timing_shift * 4.0 * u * (1.0 - u)
-    knee_knots, thigh_knots = crossing_templates_deg(cfg, sw.box[2])
-    # the template runs from the thigh minimum. Where the stance already passed it (thigh rising at toe-off:
-    # the lead limb, whose heel rise starts from standing), the swing takes up the template from where its
-    # knee has the flexion the stance leaves at toe-off; where the thigh is still extending at toe-off (the
-    # trailing limb), the template starts at toe-off
-    u_off = (_template_share_at_deg(knee_knots, float(np.rad2deg(b_ka0[0])), cfg.crossing_toe_off_share_max)
-             if b_th0[1] > 0 else 0.0)
+    uw = u + timing_shift * 4.0 * u * (1.0 - u)
+    u_off = ctx.u_off
     ut = u_off + (1.0 - u_off) * uw
-    knee_t = np.deg2rad(_template_curve_deg(knee_knots, ut, sw.knee_gain))
+    knee_t = np.deg2rad(_template_curve_deg(ctx.knee_knots, ut, sw.knee_gain, ctx.knee_spline))
     thigh_gain = sw.thigh_gain
     if u_off > 0:
         # the stance already raised the thigh from its minimum (in the heel rise) by `rise`: the swing adds
         # what makes the gain from that minimum the template's (times the drawn gain), with
         # lead_stance_rise_counted_share of that rise counted (see the config field)
-        i0 = int(idx[0])
-        lo = max(0, i0 - round(cfg.lead_heel_rise_share_of_cycle * (t1 - t0) / cfg.swing_share_of_cycle / dt))
-        rise = float(np.rad2deg(th[i0] - np.nanmin(th[lo:i0 + 1])))
-        t_pk = float(np.max(thigh_knots)) - float(thigh_knots[0])
-        t_left = float(np.max(thigh_knots)) - _template_curve_deg(thigh_knots, np.array([u_off]), 1.0)[0]
-        thigh_gain = max(0.3, (sw.thigh_gain * t_pk - cfg.lead_stance_rise_counted_share * rise)
+        t_pk = float(np.max(ctx.thigh_knots)) - float(ctx.thigh_knots[0])
+        t_left = float(np.max(ctx.thigh_knots)) - _template_curve_deg(ctx.thigh_knots, np.array([u_off]), 1.0)[0]
+        thigh_gain = max(0.3, (sw.thigh_gain * t_pk - cfg.lead_stance_rise_counted_share * ctx.stance_rise_deg)
                          / max(t_left, 1.0))
-    thigh_t = np.deg2rad(_template_curve_deg(thigh_knots, ut, thigh_gain))
+    thigh_t = np.deg2rad(_template_curve_deg(ctx.thigh_knots, ut, thigh_gain, ctx.thigh_spline))
+    bump = _smoothstep_bump(u)
     # the stance states differ from the template's ends (the thigh by the pelvis offset, the knee by the
     # model's stance flexion): each end's difference fades out over crossing_end_share_of_swing, so the
     # middle of the swing is the template's
@@ -927,44 +1059,50 @@ def _solve_crossing_swing(sw: _Swing, ts: np.ndarray, idx: np.ndarray, pelvis: n
     fade_in = 1.0 - _smooth01(u / e)
     fade_out = _smooth01((u - (1.0 - e)) / e)
     # thigh: the template is relative to its start, so it starts at the stance state and only its end fades
-    th_curve = thigh_t - thigh_t[0] + b_th0[0]
+    th_curve = thigh_t - thigh_t[0] + b_th0[0] + np.deg2rad(thigh_offset_deg) * bump
     th_curve = th_curve + (b_th1[0] - th_curve[-1]) * fade_out
-    ka_curve = knee_t + (b_ka0[0] - knee_t[0]) * fade_in + (b_ka1[0] - knee_t[-1]) * fade_out
-    i_a = max(2, round(cfg.crossing_blend_share_of_swing * (len(ts) - 1)))
-    i_b = len(ts) - 1 - i_a
-    reach_max = body.reach_mm(np.deg2rad(cfg.stance_knee_min_deg))
-
-    th_s, ka_s = th_curve, ka_curve
-    for arr, b0, b1 in ((th_s, b_th0, b_th1), (ka_s, b_ka0, b_ka1)):
-        arr[:i_a + 1] = quintic_hermite(ts[:i_a + 1], np.array([t0, ts[i_a]]), np.array([b0[0], arr[i_a]]),
-                                        np.array([b0[1], (arr[i_a + 1] - arr[i_a - 1]) / (2 * dt)]),
-                                        np.array([b0[2], (arr[i_a + 1] - 2 * arr[i_a] + arr[i_a - 1]) / dt**2]))
-        arr[i_b:] = quintic_hermite(ts[i_b:], np.array([ts[i_b], t1]), np.array([arr[i_b], b1[0]]),
-                                    np.array([(arr[i_b + 1] - arr[i_b - 1]) / (2 * dt), b1[1]]),
-                                    np.array([(arr[i_b + 1] - 2 * arr[i_b] + arr[i_b - 1]) / dt**2, b1[2]]))
+    ka_curve = (knee_t + (b_ka0[0] - knee_t[0]) * fade_in + (b_ka1[0] - knee_t[-1]) * fade_out
+                + np.deg2rad(knee_offset_deg) * bump)
+    n_blend = max(2, round(cfg.crossing_blend_share_of_swing * (len(ts) - 1)))
+    i_b = len(ts) - 1 - n_blend
+    for arr, b0, b1 in ((th_curve, b_th0, b_th1), (ka_curve, b_ka0, b_ka1)):
+        _blend_ends(arr, ts, n_blend, i_b, b0, b1, ctx.dt_s)
     # the templates are hip angles (relative to the pelvis); the pelvis tilts posteriorly over the swing (a C2
     # bump peaking mid-swing, the Kiel crossing's excursion), which turns the whole leg forward: the thigh
     # against the vertical is the hip angle plus that tilt
-    tilt = np.deg2rad(cfg.lead_pelvic_tilt_deg if sw.kind == "lead" else cfg.trail_pelvic_tilt_deg) \
-        * _smoothstep_bump(u)
-    th_s = th_s + tilt
-    legs["pelvic_tilt"][idx] += tilt
-    th_s = _malleolus_above_floor(ts, pelvis[idx], th_s, ka_s, body, cfg)
-    _, ankle = forward_kinematics(pelvis[idx], th_s, ka_s, body.thigh_mm, body.shank_mm)
-    an_s = _sole_above_floor(ts, ankle, th_s - ka_s, an_s, body, cfg)
-    heel, toe = _foot_points(ankle, th_s - ka_s + an_s, body)
-    toe_c, foot_c = _clearance(heel, toe, sw.box)
-    th[idx], ka[idx], an[idx] = th_s, ka_s, an_s
-    x0, x1, h = sw.box
-    gap_x = np.maximum(np.maximum(x0 - ankle[:, 0], ankle[:, 0] - x1), 0.0)
-    malleolus_mm = float(np.min(np.hypot(gap_x, np.maximum(ankle[:, 1] - h, 0.0))))
-    stretch = float(np.max(np.hypot(*(ankle - pelvis[idx]).T)) / reach_max)
-    return {"thigh_range_deg": float(np.rad2deg(th_s.max() - th_s.min())), "toe_clearance_mm": toe_c, "foot_clearance_mm": foot_c,
-            "peak_thigh_deg": float(np.rad2deg(th_s.max())), "peak_knee_deg": float(np.rad2deg(ka_s.max())),
-            "swing_s": sw.t_land_s - sw.t_off_s, "min_toe_height_mm": float(toe[:, 1].min()),
-            "peak_ankle_z_mm": float(ankle[:, 1].max()), "stretch": stretch,
-            "malleolus_obstacle_mm": malleolus_mm,
-            "t_knee_peak_s": float(ts[np.argmax(ka_s)]), "t_thigh_peak_s": float(ts[np.argmax(th_s)])}
+    tilt = tilt_scale * np.deg2rad(cfg.lead_pelvic_tilt_deg if sw.kind == "lead" else cfg.trail_pelvic_tilt_deg) \
+        * bump
+    th_s = th_curve + tilt
+    pel = ctx.pelvis_xz.copy()
+    a, b = pelvis_shift_mm
+    if a or b:
+        pel[:, 0] = pel[:, 0] + (a + b * (2.0 * u - 1.0)) * bump
+        ok = np.isfinite(ctx.stance_len_mm)
+        st = ctx.stance_ankle_xz
+        dx = np.minimum(np.abs(pel[ok, 0] - st[ok, 0]), 0.999 * ctx.stance_len_mm[ok])
+        pel[ok, 1] = st[ok, 1] + np.sqrt(ctx.stance_len_mm[ok] ** 2 - dx**2)
+    an_s = ctx.an_s
+    if floor:
+        th_s = _malleolus_above_floor(ts, pel, th_s, ka_curve, body, cfg)
+    _, ankle = forward_kinematics(pel, th_s, ka_curve, body.thigh_mm, body.shank_mm)
+    if floor:
+        an_s = _sole_above_floor(ts, ankle, th_s - ka_curve, an_s, body, cfg)
+    heel, toe = _foot_points(ankle, th_s - ka_curve + an_s, body)
+    return _CrossingCurves(th_s, ka_curve, an_s, tilt, pel, ankle, heel, toe)
+
+
+def _blend_ends(arr: np.ndarray, ts: np.ndarray, i_a: int, i_b: int, b0: tuple, b1: tuple, dt: float) -> None:
+    """C2 quintics from the stance state ``b0`` to ``arr`` at ``i_a`` and from ``arr`` at ``i_b`` to ``b1``
+    (value, rate, acceleration), in place; rates and accelerations of ``arr`` by central differences on
+    the grid step ``dt``."""
+    dt_a = dt_b = dt
+    t0, t1 = ts[0], ts[-1]
+    arr[:i_a + 1] = quintic_hermite(ts[:i_a + 1], np.array([t0, ts[i_a]]), np.array([b0[0], arr[i_a]]),
+                                    np.array([b0[1], (arr[i_a + 1] - arr[i_a - 1]) / (2 * dt_a)]),
+                                    np.array([b0[2], (arr[i_a + 1] - 2 * arr[i_a] + arr[i_a - 1]) / dt_a**2]))
+    arr[i_b:] = quintic_hermite(ts[i_b:], np.array([ts[i_b], t1]), np.array([arr[i_b], b1[0]]),
+                                np.array([(arr[i_b + 1] - arr[i_b - 1]) / (2 * dt_b), b1[1]]),
+                                np.array([(arr[i_b + 1] - 2 * arr[i_b] + arr[i_b - 1]) / dt_b**2, b1[2]]))
 
 
 def simulate(subject, cfg: SynthConfig, rng: np.random.Generator) -> dict:
@@ -1050,7 +1188,12 @@ def generate_trial(subject, trial: str, cfg: SynthConfig, rng: np.random.Generat
     """
     from obstacle_phase.synth.sensors import imu_samples, marker_frames
 
-    sim = simulate(subject, cfg, rng)
+    from obstacle_phase.synth.swing_solve import ClearanceError
+
+    try:
+        sim = simulate(subject, cfg, rng)
+    except ClearanceError as err:
+        raise ClearanceError(f"{subject.id}/{trial}: {err}") from None
     plan, body = sim["plan"], sim["body"]
     t_grid = sim["t_s"]
     n_frames = int(np.floor(t_grid[-1] * cfg.mocap_rate_hz)) + 1
@@ -1087,6 +1230,8 @@ def generate_trial(subject, trial: str, cfg: SynthConfig, rng: np.random.Generat
                   trail_swing_s=summary["trail"]["swing_s"], lead_swing_s=summary["lead"]["swing_s"],
                   trail_malleolus_obstacle_mm=summary["trail"]["malleolus_obstacle_mm"],
                   lead_malleolus_obstacle_mm=summary["lead"]["malleolus_obstacle_mm"],
+                  trail_foot_box_distance_mm=summary["trail"]["foot_box_distance_mm"],
+                  lead_foot_box_distance_mm=summary["lead"]["foot_box_distance_mm"],
                   lead_ankle_peak_mm=float(truth["ankle_height_mm"].max()),
                   pelvis_excursion_mm=_pelvis_excursion_mm(sim),
                   lead_stride_share_of_leg=plan["a_r1"] / body.leg_mm,

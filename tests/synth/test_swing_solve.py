@@ -1,0 +1,73 @@
+"""The crossing swing's clearance solve (``obstacle_phase.synth.swing_solve``): a solved trial's feet stay
+outside the obstacle with the drawn clearance, the solve is deterministic, a trial it cannot clear is refused
+with one line and never written, and with the solve off the drawn curves are left as they are."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from obstacle_phase.config import DataConfig
+from obstacle_phase.rng import stage_rng
+from obstacle_phase.synth import generate_trial, write_synthetic_dataset
+from obstacle_phase.synth.config import SolveConfig, SynthConfig
+from obstacle_phase.synth.swing_solve import ClearanceError
+
+SOLVE = SynthConfig(solve=SolveConfig(enabled=True))
+SUBJECT_A, SUBJECT_B = DataConfig().subjects[:2]
+
+
+def _trial(subject, index, cfg=SOLVE, seed=0):
+    return generate_trial(subject, f"trial_{index + 1:03d}", cfg, stage_rng(seed, "synth", subject.id, index))
+
+
+@pytest.fixture(scope="module")
+def solved():
+    return _trial(SUBJECT_B, 1)
+
+
+def test_a_solved_crossing_keeps_both_feet_outside_the_obstacle_with_the_drawn_clearance(solved):
+    p = solved.params
+    tol = SOLVE.solve.full_grid_tolerance_mm
+    for role in ("trail", "lead"):
+        assert p[f"{role}_toe_clearance_mm"] >= p[f"{role}_clearance_target_mm"] - tol
+        assert p[f"{role}_foot_box_distance_mm"] >= 0.0
+    # the drawn curves on the planned pelvis do not clear this trial: the solve is what carries the feet over
+    drawn = _trial(SUBJECT_B, 1, SynthConfig()).params
+    assert min(drawn["trail_toe_clearance_mm"] - drawn["trail_clearance_target_mm"],
+               drawn["lead_toe_clearance_mm"] - drawn["lead_clearance_target_mm"]) < -tol
+
+
+def test_the_solved_curves_stay_near_the_drawn_ones(solved):
+    s = solved.kinematics["summary"]
+    for role in ("trail", "lead"):
+        # mean squared change of hip and knee curves, deg^2: a few degrees RMS, not a different swing
+        assert s[role]["solve_cost_deg2"] < 100.0
+        assert abs(s[role]["solve_thigh_offset_deg"]) <= SOLVE.solve.thigh_offset_max_deg
+
+
+def test_same_seed_gives_the_same_bytes_with_the_solve(solved):
+    again = _trial(SUBJECT_B, 1)
+    for x, y in ((solved.truth.to_numpy(), again.truth.to_numpy()),
+                 (solved.recording.markers.xyz_mm, again.recording.markers.xyz_mm),
+                 (solved.recording.imu.free_acc_mps2, again.recording.imu.free_acc_mps2)):
+        assert np.ascontiguousarray(x).tobytes() == np.ascontiguousarray(y).tobytes()
+
+
+def test_a_crossing_the_solve_cannot_clear_is_refused_in_one_line_and_never_written(tmp_path):
+    with pytest.raises(ClearanceError) as err:
+        _trial(SUBJECT_A, 0)
+    msg = str(err.value)
+    assert "\n" not in msg
+    assert msg.startswith("A/trial_001: ") and "cannot clear the obstacle (height" in msg
+    cfg = dataclasses.replace(SOLVE, trials_per_subject=1)
+    with pytest.raises(ClearanceError):
+        write_synthetic_dataset(tmp_path / "raw", cfg, [SUBJECT_A], seed=0)
+    assert not list((tmp_path / "raw").rglob("*.mcap")) and not (tmp_path / "raw" / "manifest.csv").exists()
+
+
+def test_with_the_solve_off_the_drawn_curves_are_kept_and_the_foot_measured():
+    tr = _trial(SUBJECT_B, 1, SynthConfig())
+    s = tr.kinematics["summary"]
+    assert not any(k.startswith("solve_") for k in s["trail"])
+    assert np.isfinite(tr.params["trail_foot_box_distance_mm"])
