@@ -185,7 +185,7 @@ def replay_recording(recording: Path | str, predictor, out: Path | str, config: 
     if figure is not None:
         from obstacle_phase.figures.replay import plot_replay
 
-        written.append(plot_replay(inputs, cmds, preds, trial_id, Path(figure)))
+        written.append(plot_replay(inputs, cmds, preds, trial_id, Path(figure), method=config.phase.method))
     reasons = sorted({c.reason for c in cmds if c.state == "fault"})
     return {"trial_id": trial_id, "frames": len(cmds), "crossings": len(preds),
             "swings": max((c.swing_count for c in cmds), default=0), "faults": reasons,

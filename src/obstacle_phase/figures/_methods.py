@@ -4,6 +4,7 @@ from __future__ import annotations
 
 LABELS = {
     "estimator": "feature-matching estimator (this paper)",
+    "tracker": "progress tracker (phase.method=tracker)",
     "time_based": "time-based (mean training duration)",
     "piecewise_linear": "piecewise linear between thigh extrema",
     "phase_portrait": "thigh phase portrait",
@@ -22,6 +23,7 @@ def method_colours(methods, plot_cfg) -> dict:
 #: a line style and marker per method, so the methods stay apart in grey print and for any palette
 STYLES = {
     "estimator": ("-", "o"),
+    "tracker": ("-", "^"),
     "time_based": ("-.", "v"),
     "piecewise_linear": (":", "s"),
     "phase_portrait": ("--", "D"),

@@ -52,7 +52,9 @@ def plot_fig5(pred: dict, plot_cfg, png: Path | None = None, pdf: Path | None = 
         ax.set_xlim(0, 100)
     handles = [Line2D([], [], color="0.3", lw=1.2, label="true"),
                Line2D([], [], color="0.3", lw=1.2, ls="--", label="predicted")]
-    axes[1].legend(handles=handles, loc="lower left", fontsize=8, title=f"{n} test trials, one shade each",
+    lo, hi = axes[1].get_ylim()
+    axes[1].set_ylim(lo, hi + 0.4 * (hi - lo))  # headroom: the legend above every curve, never over one
+    axes[1].legend(handles=handles, loc="upper right", fontsize=7, ncol=2, title=f"{n} test trials, one shade each",
                    title_fontsize=7)
     fig.tight_layout(rect=(0, 0.14, 1, 1))  # room for the three-line caption below
     n_seeds = pred["thigh_pred_deg"].shape[0]

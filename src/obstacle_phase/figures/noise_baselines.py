@@ -12,9 +12,10 @@ from obstacle_phase.figures.common import apply_style, plt, save_figure
 #: the figure's caption, written once: the footer of the saved figure and the report's
 #: ``workflow/report/noise_baselines.rst`` (tests/workflow/test_captions.py keeps them equal)
 CAPTION = ("Extends the paper's Fig. 6 to the baselines it names but never measures: progress RMSE and phase "
-           "accuracy over the noise sigma for the estimator, the time-based estimate, piecewise linear between "
-           "thigh extrema and the thigh phase portrait, on the same noisy streams (band: +-1 SD over noise "
-           "seeds).")
+           "accuracy over the noise sigma for the paper's feature-matching estimator, this project's progress "
+           "tracker (phase.method=tracker, the controller's default), the time-based estimate, piecewise linear "
+           "between thigh extrema and the thigh phase portrait, on the same noisy streams (band: +-1 SD over "
+           "noise seeds).")
 
 
 def plot_noise_baselines(summary: pd.DataFrame, plot_cfg, *, png: Path) -> None:

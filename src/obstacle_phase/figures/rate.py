@@ -12,8 +12,9 @@ from obstacle_phase.figures.common import apply_style, plt, save_figure
 #: the figure's caption, written once: the footer of the saved figure and the report's
 #: ``workflow/report/rate_figure.rst`` (tests/workflow/test_captions.py keeps them equal)
 CAPTION = ("Reproduces the paper's sampling-rate test (section IV, 25-150 Hz): phase accuracy, progress RMSE "
-           "and knee-command RMSE of the estimator and of each baseline per sensor rate, error bars one SD over "
-           "model seeds.")
+           "and knee-command RMSE per sensor rate of the paper's feature-matching estimator, of this project's "
+           "progress tracker (phase.method=tracker, the controller's default) and of each baseline, error bars "
+           "one SD over model seeds.")
 
 
 def plot_rate(rate_acc: pd.DataFrame, plot_cfg, *, png: Path) -> None:

@@ -11,9 +11,19 @@ from pathlib import Path
 
 import numpy as np
 
-from obstacle_phase.figures.common import apply_style, plt, save_figure
+from obstacle_phase.figures.common import apply_style, headroom, plt, save_figure
 
 _COLORS = {"stance": "#dddddd", "level_swing": "#b9d7ea", "crossing": "#f6c28b", "fault": "#f08080"}
+
+#: the crossing's progress method by ``phase.method`` (the controller's ``ControllerConfig.phase``)
+PROGRESS_METHODS = {"tracker": "the progress tracker (phase.method=tracker)",
+                    "paper": "the paper's DTW feature-matching estimator (phase.method=paper)"}
+
+#: the figure's caption; the footer adds the progress method this replay ran
+CAPTION = ("Continuous-gait controller replayed over one recording. Extends the paper's Fig. 6 (gait progress of "
+           "one crossing swing) to the whole recording: shaded spans are the controller's states; the knee set "
+           "point follows the level-walking reference (thigh phase portrait) in level swings and, in the "
+           "crossing, the predicted knee at the progress estimated along the predicted thigh.")
 
 
 def _shade(ax, t, states) -> None:
@@ -26,13 +36,23 @@ def _shade(ax, t, states) -> None:
             start = i
 
 
-def plot_replay(inputs: dict, commands: list, predictions: list, trial_id: str, png: Path, plot_cfg=None) -> Path:
-    """Three panels (thigh and sound ankle, knee measured and commanded, progress) to ``png``; returns it."""
+def plot_replay(inputs: dict, commands: list, predictions: list, trial_id: str, png: Path, plot_cfg=None,
+                method: str | None = None) -> Path:
+    """Three panels (thigh and sound ankle, knee measured and commanded, progress) to ``png``; returns it.
+
+    ``method``: the crossing's ``phase.method`` the controller ran (default: ``ControllerConfig``'s), named in
+    the caption.
+    """
     from matplotlib.patches import Patch
 
     from obstacle_phase.config import PlotConfig
 
     plot_cfg = plot_cfg or PlotConfig()
+    if method is None:
+        from obstacle_phase.control.config import ControllerConfig
+
+        method = ControllerConfig().phase.method
+    method = str(getattr(method, "value", method))
     apply_style(plot_cfg)
     t = np.asarray(inputs["t_s"], float)
     states = [c.state for c in commands]
@@ -50,7 +70,8 @@ def plot_replay(inputs: dict, commands: list, predictions: list, trial_id: str, 
     ax.plot(t, inputs["knee_deg"], color="C0", label="knee (measured)")
     ax.plot(t, [c.knee_set_point_deg for c in commands], color="C3", label="knee set point (controller)")
     ax.set_ylabel("knee angle (deg)")
-    ax.legend(loc="upper left", fontsize=7)
+    headroom(ax, 0.45)
+    ax.legend(loc="upper left", fontsize=7, ncol=2)
     ax = axes[2]
     ax.plot(t, [100.0 * c.progress for c in commands], color="C1", label="estimated progress")
     ax.set_ylabel("swing progress (%)")
@@ -59,14 +80,14 @@ def plot_replay(inputs: dict, commands: list, predictions: list, trial_id: str, 
         _shade(a, t, states)
     patches = [Patch(color=_COLORS[s], alpha=0.5, label=s.replace("_", " ")) for s in ("level_swing", "crossing",
                                                                                         "fault")]
-    axes[0].legend(h1 + h2 + patches, l1 + l2 + [p.get_label() for p in patches], loc="upper left", fontsize=7)
+    for a in (axes[0], ax2, axes[2]):  # room above the curves for the legends
+        headroom(a, 0.6 if a is not axes[2] else 0.35)
+    axes[0].legend(h1 + h2 + patches, l1 + l2 + [p.get_label() for p in patches], loc="upper left", fontsize=7,
+                   ncol=3)
     axes[2].legend(loc="upper left", fontsize=7)
     n_faults = sum(1 for a, b in itertools.pairwise(states) if b == "fault" and a != "fault")
     fig.suptitle(f"Controller replay of {trial_id}: {len(predictions)} crossing(s) entered, {n_faults} fault(s)")
     fig.tight_layout()
-    caption = ("Continuous-gait controller replayed over one recording. Extends the paper's Fig. 6 (gait progress "
-               "of one crossing swing) to the whole recording: shaded spans are the controller's states; the knee "
-               "set point follows the level-walking reference (phase portrait) in level swings and the predicted "
-               "knee at the DTW-estimated progress in the crossing.")
+    caption = f"{CAPTION} Crossing progress by {PROGRESS_METHODS.get(method, f'phase.method={method}')}."
     save_figure(fig, plot_cfg, png=Path(png), caption=caption)
     return Path(png)
