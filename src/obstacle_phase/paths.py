@@ -125,14 +125,18 @@ EXTERNAL_ENV = "OBSTACLE_PHASE_EXTERNAL"
 
 
 def external_files(root: str, pattern: str) -> list[str]:
-    """The files matching ``pattern`` under the external dataset folder ``root``, sorted; none on a fresh clone
-    or when the environment variable :data:`EXTERNAL_ENV` is ``off``."""
+    """The files matching ``pattern`` under the external dataset folder ``root`` that the dataset registry pins
+    and verifies (:func:`obstacle_phase.datasets.registry.keep_verified`: any other file is left out, a dataset
+    that does not verify is a DataError), sorted; none on a fresh clone or when the environment variable
+    :data:`EXTERNAL_ENV` is ``off``."""
     import os
     from pathlib import Path
 
     if os.environ.get(EXTERNAL_ENV, "").lower() == "off":
         return []
-    return sorted(str(p) for p in Path(root).glob(pattern))
+    from obstacle_phase.datasets.registry import keep_verified
+
+    return keep_verified(sorted(str(p) for p in Path(root).glob(pattern)), EXTERNAL)
 
 
 #: the Awinda recording streamed (the mirror's one test) and its sensor-to-segment mapping

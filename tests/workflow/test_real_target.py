@@ -82,7 +82,8 @@ def smk(root: Path, *args: str, overrides=OVERRIDES, env_extra=None, timeout=900
     cmd = [sys.executable, "-m", "snakemake", *args, "--directory", str(root), "-s", str(root / "Snakefile")]
     if overrides:
         cmd += ["--config", "overrides=[" + ",".join(f'"{o}"' for o in overrides) + "]"]
-    env = dict(os.environ, PYTHONPATH=str(root / "src"), **(env_extra or {}))
+    # the fixtures are laid out like the real datasets but are not their pinned bytes: used as unverified
+    env = dict(os.environ, PYTHONPATH=str(root / "src"), **{P.EXTERNAL_ENV: "unverified", **(env_extra or {})})
     return subprocess.run(cmd, cwd=root, env=env, capture_output=True, text=True, timeout=timeout, check=False)
 
 

@@ -11,6 +11,27 @@ from obstacle_phase.io.raw_index import find_recordings  # noqa: E402
 
 # --config overrides=[...] (or any other key K=V, taken as the override K=V); a bad value exits with one line
 CFG = compose_for_snakemake(config)
+
+
+def verify_external():
+    """Every dataset in data/external/ verified against the registry's sha256 pins before anything is planned:
+    one line ``error: <file>: ...`` for a dataset that does not verify; one warning line per dataset with
+    files the registry does not pin (left out) and per folder that is no registered dataset. The rules read
+    only pinned, verified files (``P.external_files``)."""
+    import os
+
+    from obstacle_phase.datasets.registry import check_external
+    from obstacle_phase.errors import DataError
+
+    if os.environ.get(P.EXTERNAL_ENV, "").lower() == "off":
+        return
+    try:
+        check_external(P.EXTERNAL)
+    except DataError as exc:
+        raise SystemExit(f"error: {' '.join(str(exc).split())}") from None
+
+
+verify_external()
 SEED = int(CFG.seed)
 ENV = "../envs/obstacle-phase.yaml"
 

@@ -48,7 +48,8 @@ rule index_raw:
         mem_mb=500,
         runtime=5,
     params:
-        **stage(data=["raw_dir"]),
+        # skip_bad_trials: a corrupt recording is listed as skipped instead of stopping the run
+        **stage(data=["raw_dir", "skip_bad_trials"]),
     script:
         "../scripts/index_raw.py"
 

@@ -23,7 +23,9 @@ def main(run):
     from obstacle_phase.swings import kiel_swings
     from obstacle_phase.synth.config import SynthConfig
 
-    xu = load_xu_swings(Path(run.input.xu_root))
+    # the subjects of the workbooks the rule was given (pinned and verified), never every folder present
+    books = run.input.workbooks if isinstance(run.input.workbooks, (list, tuple)) else [run.input.workbooks]
+    xu = load_xu_swings(Path(run.input.xu_root), sorted({Path(b).parent.name for b in books}))
     bar = run.progress(total=3, desc="realism heights")
     table, curves = realism_table(xu, run.cfg("synth", SynthConfig), run.cfg("data", DataConfig).subjects,
                                   seed=run.seed, progress=lambda h: bar.update(1))

@@ -12,7 +12,16 @@ loader reads a fetched copy and a fresh clone of the upstream repository alike.
   ``../shared/datasets/<name>``).
 
 Every fetch writes into ``data/external/.<name>.partial`` and renames it into place only once all files are
-there and verified: a failed fetch leaves nothing half written. None of the upstream repositories states a
+there and verified: a failed fetch leaves nothing half written.
+
+What reads a dataset reads only what the registry pins (:func:`check_external`, :func:`keep_verified`, run by
+the workflow when it is parsed): a dataset folder whose pinned files do not all match their sha256 is refused
+(one line naming the first file); a file below a dataset folder that the registry does not pin (an extra
+subject folder, a stray export) is listed in one warning line and left out; a folder in ``data/external`` that
+is no registered dataset likewise. :func:`is_pinned` says whether a file or folder is one the registry pins,
+for a reader that uses an unpinned folder only because the config names it (with its own "unverified"
+warning). Setting the environment variable ``OBSTACLE_PHASE_EXTERNAL=unverified`` uses datasets that do not
+verify, with one warning line each (test fixtures laid out like the real datasets). None of the upstream repositories states a
 licence: the files are used for validation only, cited, and never committed.
 """
 
@@ -22,11 +31,13 @@ import hashlib
 import os
 import shutil
 import subprocess
+import sys
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from obstacle_phase.errors import DataError
+from obstacle_phase.paths import EXTERNAL_ENV  # ``off``: plan as a fresh clone; ``unverified``: see above
 
 NO_LICENCE = "no licence stated"
 
@@ -129,9 +140,10 @@ DATASETS: dict[str, DatasetSpec] = {
             upstream_url="https://github.com/ehsansharafianm/imu-obstacle-crossing-analysis.git",
             commit="8c106b3c7376229fadbdcc71679ba1f4aa62cba0",
             citation=("E. Sharafian M., imu-obstacle-crossing-analysis (Awinda / Dot IMU analysis pipeline), "
-                      "github.com/ehsansharafianm/imu-obstacle-crossing-analysis, Test 4"),
-            description=("8 Xsens MTw2 (Awinda) IMUs at 40 Hz, MT Manager 2022 text exports of Test 4 (the .mtb "
-                         "left out), the Dot logger crossing labels, the OpenSim IMU mapping"),
+                      "github.com/ehsansharafianm/imu-obstacle-crossing-analysis, Tests 4 and 6-10"),
+            description=("8 Xsens MTw2 (Awinda) IMUs at 40 Hz, MT Manager 2022 text exports of Tests 4 and 6-10 "
+                         "(one subject each; the .mtb left out), the Dot logger crossing labels, the OpenSim IMU "
+                         "mapping"),
             files=(
                 DatasetFile("Analysis/Setup/myIMUMappings.xml", "d903cd7d65ca286064135d99fcd47e93745c316a56b888913d79991ef6170242", 3389),
                 DatasetFile(_AW + "00B4AB22.txt", "419e662b993563c54ef5f39c94151eb88475ab4e7089ccda4c6958788d6397e1", 251822),
@@ -145,6 +157,61 @@ DATASETS: dict[str, DatasetSpec] = {
                 DatasetFile("Data/Dot IMUs/Test 4/FeatureLog_IMU1_Subject4_Jun 18, 2026 12_50_38 PM.csv", "0be5a3b69defb593c0a18d5204ee2fa11ed76d7ccc2cf8c44d465a43f17a5352", 1989),
                 DatasetFile("Data/Dot IMUs/Test 4/FeatureLog_IMU2_Subject4_Jun 18, 2026 12_50_38 PM.csv", "e5ecf122a0c9bba676127c874b708094e3c3d19332d7b55a9eb45856d6940de9", 1759),
                 DatasetFile("Data/Dot IMUs/Test 4/Logger Subject 4 Jun 18, 2026 12_47_23 PM.txt", "e8a0af5f5cf726b56ecaf344356e03f5b0a3b3a83c6c0538566eaae49ed224f7", 40867),
+                DatasetFile("Data/Awinda IMUs/Test 6/MT_2026-06-22_12h38_01210270-000-000_00B4AB22.txt", "ed45e23d9adeebb3d93c1f428c3bb6f89cd4d2d7df3ec3faf8016d717b0bbe0a", 822433),
+                DatasetFile("Data/Awinda IMUs/Test 6/MT_2026-06-22_12h38_01210270-000-000_00B4AB23.txt", "f042c1d514485330c6303a541b5833d512a223528cac3a478ba36c2ed77cfc4a", 829348),
+                DatasetFile("Data/Awinda IMUs/Test 6/MT_2026-06-22_12h38_01210270-000-000_00B4AB25.txt", "8f5e41d573a137c67dc43e57cd4366a981b1812fe7a0ef8a81c74a8c76b4089b", 825574),
+                DatasetFile("Data/Awinda IMUs/Test 6/MT_2026-06-22_12h38_01210270-000-000_00B4AB26.txt", "4a6861630dd78c41b13ed635050ac069c7cbf3cd3ad553648599a9bef8713be8", 820393),
+                DatasetFile("Data/Awinda IMUs/Test 6/MT_2026-06-22_12h38_01210270-000-000_00B4AB27.txt", "47eea16064ca2e04decb5443cbe6c97aaa09eaa0f4d07d738fe12557bb295005", 821543),
+                DatasetFile("Data/Awinda IMUs/Test 6/MT_2026-06-22_12h38_01210270-000-000_00B4AB29.txt", "14649a67a3e2fea713c76f8a6575e4f8ca1c0982e8d869eacaf903fa4c392333", 827701),
+                DatasetFile("Data/Awinda IMUs/Test 6/MT_2026-06-22_12h38_01210270-000-000_00B4AB2B.txt", "ef8edbd03ea6622d7d2829a75e1c1ddcb96ee764c318a529141871b1b5e47930", 821683),
+                DatasetFile("Data/Awinda IMUs/Test 6/MT_2026-06-22_12h38_01210270-000-000_00B4AB2D.txt", "5845b497e4b80c25fe3507436514b2adfd683732d6ffb0e1651b19e7a1f66180", 821549),
+                DatasetFile("Data/Dot IMUs/Test 6/FeatureLog_IMU1_Subject6_Jun 22, 2026 12_38_00 PM.csv", "708a6cbc17d75af33224cbaf1c829a8a1d7bd88c47de147a779763df0ace80f6", 10865),
+                DatasetFile("Data/Dot IMUs/Test 6/FeatureLog_IMU2_Subject6_Jun 22, 2026 12_38_00 PM.csv", "ffd61b0fa1ee1d50cc22b7861b62b397bf4d8f732cfca134dc474db7695bfa03", 10701),
+                DatasetFile("Data/Dot IMUs/Test 6/Logger Subject 6 Jun 22, 2026 12_29_13 PM.txt", "ae6f8c81f0bae7422808c72a9b8958d19d13beb7c43f575aca9d4ef0d95843de", 140533),
+                DatasetFile("Data/Awinda IMUs/Test 7/MT_2026-06-23_11h23_01210270-000-000_00B4AB22.txt", "c0592bc58baeafd32d5a4489dcf07895fbcb0b42384a8e3a6cca2c111661f77f", 932485),
+                DatasetFile("Data/Awinda IMUs/Test 7/MT_2026-06-23_11h23_01210270-000-000_00B4AB23.txt", "d340f86d1b21e4be8b08011d6285fcd09e01a5ca5e601dedfc99391547350f3e", 933338),
+                DatasetFile("Data/Awinda IMUs/Test 7/MT_2026-06-23_11h23_01210270-000-000_00B4AB25.txt", "55b0d712b0b00325e5b88224ee165183a60470c79644a4cc429dc7aafcd0107e", 938919),
+                DatasetFile("Data/Awinda IMUs/Test 7/MT_2026-06-23_11h23_01210270-000-000_00B4AB26.txt", "69783e7f3353ffe182ce72284ab981d9b4e2522e8db3d8d7eaec90723e8c2018", 921001),
+                DatasetFile("Data/Awinda IMUs/Test 7/MT_2026-06-23_11h23_01210270-000-000_00B4AB27.txt", "a1fdfc8064ec425881dbf4ce78f3f9c48a0cf811cda3d259c02dc8f6a48f4b19", 931468),
+                DatasetFile("Data/Awinda IMUs/Test 7/MT_2026-06-23_11h23_01210270-000-000_00B4AB29.txt", "da917f0496a665de15b56c1316ee46b53a9b77bcd8f57b3a36b237f006718c94", 939853),
+                DatasetFile("Data/Awinda IMUs/Test 7/MT_2026-06-23_11h23_01210270-000-000_00B4AB2B.txt", "9a7ccdccb618497ebc1dea1a6220bc24d355e0f7940e32b39cb7ebbfeace5dcf", 932976),
+                DatasetFile("Data/Awinda IMUs/Test 7/MT_2026-06-23_11h23_01210270-000-000_00B4AB2D.txt", "e6c475e191af5a594e887a94b8a9ed5bd4fcf6e643a49e4804bba8cf8ec8b1ad", 929557),
+                DatasetFile("Data/Dot IMUs/Test 7/FeatureLog_IMU1_Subject7_Jun 23, 2026 11_23_24 AM.csv", "a99e47dd9ae62c1221399d607dfdfb7d1ef41ff76b5654fde4ad28eb203512bb", 12570),
+                DatasetFile("Data/Dot IMUs/Test 7/FeatureLog_IMU2_Subject7_Jun 23, 2026 11_23_24 AM.csv", "5699695ff8172e4664bf0cd81df7cbb54d7138c690e488014f36e8ac9253b2db", 12607),
+                DatasetFile("Data/Dot IMUs/Test 7/Logger Subject 7 Jun 23, 2026 11_19_37 AM.txt", "d6b2fd5098d94da49c07dafd3b4d052cbb6a9e09c8686824ceb8ef57f4df8483", 158904),
+                DatasetFile("Data/Awinda IMUs/Test 8/MT_2026-06-24_10h47_01210270-000-000_00B4AB22.txt", "d75b74b89dbd237472a36760596aaf6b78b7d10d4c58b05088b3b417907f1ab2", 832099),
+                DatasetFile("Data/Awinda IMUs/Test 8/MT_2026-06-24_10h47_01210270-000-000_00B4AB23.txt", "156ede1196bdb4b71273265484369df34d3915fe96655d5c5dad28831766f5a4", 844869),
+                DatasetFile("Data/Awinda IMUs/Test 8/MT_2026-06-24_10h47_01210270-000-000_00B4AB25.txt", "3d416b9ba94bbab56a6411c570981c1af27b5dff6a9d26d9e27514b8fc29af61", 842426),
+                DatasetFile("Data/Awinda IMUs/Test 8/MT_2026-06-24_10h47_01210270-000-000_00B4AB26.txt", "5f154400782b4658ad98f53934afc8a4a44ab4b8006fa5603596c5e1b79770cc", 840604),
+                DatasetFile("Data/Awinda IMUs/Test 8/MT_2026-06-24_10h47_01210270-000-000_00B4AB27.txt", "645cd802ca4b05f50f84eaec1ac22d46ca281b01d306e9884a15ac9256db2a4a", 837431),
+                DatasetFile("Data/Awinda IMUs/Test 8/MT_2026-06-24_10h47_01210270-000-000_00B4AB29.txt", "1fefa8b12486902707c99b928f03e8a12b30d974b92e2156771e95d6c271866d", 843550),
+                DatasetFile("Data/Awinda IMUs/Test 8/MT_2026-06-24_10h47_01210270-000-000_00B4AB2B.txt", "c4265218cead8905224b768f60a749f5c70c22874e948838021e658177c72b06", 837883),
+                DatasetFile("Data/Awinda IMUs/Test 8/MT_2026-06-24_10h47_01210270-000-000_00B4AB2D.txt", "f8fe0df778d2b53607ed34a3db13a632d114d06c0a699038bb35cf24345338ed", 837094),
+                DatasetFile("Data/Dot IMUs/Test 8/FeatureLog_IMU1_Subject8_Jun 24, 2026 10_47_08 AM.csv", "95cbe5b2ea45db40d051dba8074fecdc7444d710017609143504281bf67cac6f", 11026),
+                DatasetFile("Data/Dot IMUs/Test 8/FeatureLog_IMU2_Subject8_Jun 24, 2026 10_47_08 AM.csv", "01319fc6e39135449f3fa14b3bafcfe03d361ad608fdc353a8e43e470e24295e", 10610),
+                DatasetFile("Data/Dot IMUs/Test 8/Logger Subject 8 Jun 24, 2026 10_09_41 AM.txt", "de112de7fcd9f37111ae2f773c58b572f243f575830c9d8f7504c85a6632b1c0", 139271),
+                DatasetFile("Data/Awinda IMUs/Test 9/MT_2026-06-24_11h03_01210270-000-000_00B4AB22.txt", "7df622b04802d0c52fbf906a8f93f0924434a648464b0c28a222b9169c66e543", 1112910),
+                DatasetFile("Data/Awinda IMUs/Test 9/MT_2026-06-24_11h03_01210270-000-000_00B4AB23.txt", "3ab2ae5b1f50629101d6ae05947750e866a3315079e7ad2ce9b3e599a4ff1d59", 1135034),
+                DatasetFile("Data/Awinda IMUs/Test 9/MT_2026-06-24_11h03_01210270-000-000_00B4AB25.txt", "abcf65df5da0f102c14dada412550efffaa0c001fc3389e8cc3ced4baac389a0", 1129482),
+                DatasetFile("Data/Awinda IMUs/Test 9/MT_2026-06-24_11h03_01210270-000-000_00B4AB26.txt", "5dcd7f529944d0a861fbec49da298b25b030c4f098bfbc5e1e79fcf5ee140b3d", 1120689),
+                DatasetFile("Data/Awinda IMUs/Test 9/MT_2026-06-24_11h03_01210270-000-000_00B4AB27.txt", "bd37f4835b01d38f56790e31fc683cb30d7b60f470c2da1e66193464a60e9df1", 1118984),
+                DatasetFile("Data/Awinda IMUs/Test 9/MT_2026-06-24_11h03_01210270-000-000_00B4AB29.txt", "840c1bc682f9d1f2d973d603a5928d6cce24ee079e5572216e67d95bc890cb51", 1132711),
+                DatasetFile("Data/Awinda IMUs/Test 9/MT_2026-06-24_11h03_01210270-000-000_00B4AB2B.txt", "d92522a8a896f0a1453e00073131289ac77e1163579765ba51e6aa75c1b74475", 1119582),
+                DatasetFile("Data/Awinda IMUs/Test 9/MT_2026-06-24_11h03_01210270-000-000_00B4AB2D.txt", "e63c53b632f60b7e323662fb2cc390fc49666e310a70c0110e986e4ee5760485", 1122504),
+                DatasetFile("Data/Dot IMUs/Test 9/FeatureLog_IMU1_Subject9_Jun 24, 2026 11_03_44 AM.csv", "0adc206f2292bb4cff1b25ea6a24b0778342b47bf64928a42170a200bb934ed2", 16264),
+                DatasetFile("Data/Dot IMUs/Test 9/FeatureLog_IMU2_Subject9_Jun 24, 2026 11_03_44 AM.csv", "d126df40784b0af3f0b5a88d240559caef5a9f9e758acf816a4af63589572538", 16014),
+                DatasetFile("Data/Dot IMUs/Test 9/Logger Subject 9 Jun 24, 2026 11_01_04 AM.txt", "97ee76779f873bd7f168a501e62f25aaa374398fd5d1df45ec84eb0b58aac1be", 195002),
+                DatasetFile("Data/Awinda IMUs/Test 10/MT_2026-06-24_15h22_01210270-000-000_00B4AB22.txt", "e700adf85fa3c818b1185c8c44eac91ee31c27f60b57a57d40e580d7765095b2", 1258025),
+                DatasetFile("Data/Awinda IMUs/Test 10/MT_2026-06-24_15h22_01210270-000-000_00B4AB23.txt", "924edb3d6af52622c527171b2a87843c6b8df624ff2039e55ad76f16e4463b5a", 1281129),
+                DatasetFile("Data/Awinda IMUs/Test 10/MT_2026-06-24_15h22_01210270-000-000_00B4AB25.txt", "6f2d972328943e7ee19a5e878a6478e272719511b4feb2cc106999611d7d2431", 1275202),
+                DatasetFile("Data/Awinda IMUs/Test 10/MT_2026-06-24_15h22_01210270-000-000_00B4AB26.txt", "2715fcb5c1418f4d15cf4c3d60d6954b506f83f1b841bbb1a61d6d3ad1387435", 1261378),
+                DatasetFile("Data/Awinda IMUs/Test 10/MT_2026-06-24_15h22_01210270-000-000_00B4AB27.txt", "1eb2a7c09aa0e8d25970bd3884a0682b0a3fdcca037f5aa87863466c8986eb4f", 1268005),
+                DatasetFile("Data/Awinda IMUs/Test 10/MT_2026-06-24_15h22_01210270-000-000_00B4AB29.txt", "1d2e1b5c77eb7de3e7010c65e83c2b90382defe6572e2f324d0f1a24fe2d5d55", 1274980),
+                DatasetFile("Data/Awinda IMUs/Test 10/MT_2026-06-24_15h22_01210270-000-000_00B4AB2B.txt", "f67b8902f46f88996c9c8384c693c911ef21560da17e2b355cff50a602248783", 1268880),
+                DatasetFile("Data/Awinda IMUs/Test 10/MT_2026-06-24_15h22_01210270-000-000_00B4AB2D.txt", "399554029d4f7881850485f5f2dbfec542efd6a4f5851d3e0a4c0fa43cc281c3", 1268298),
+                DatasetFile("Data/Dot IMUs/Test 10/FeatureLog_IMU1_Subject10_Jun 24, 2026 3_22_13 PM.csv", "f7dcd4f29add8c943996de690a6e433534a730ea7b61fde5b70e9a9a034553b2", 18027),
+                DatasetFile("Data/Dot IMUs/Test 10/FeatureLog_IMU2_Subject10_Jun 24, 2026 3_22_13 PM.csv", "fe30646d7e781016247ffa2b7fdaf1dc8583c9a92616649b002a15db393729cf", 17827),
+                DatasetFile("Data/Dot IMUs/Test 10/Logger Subject 10 Jun 24, 2026 3_19_20 PM.txt", "504c8ca3eb607b6c1898092d5459df2bf1189d9977180af33fc302b4ae516498", 203326),
                 DatasetFile("UPSTREAM_Analysis_README.md", "62bbf4c5afaf51109d091a73dd8859f67095e89f2e7639a1274ee3507f8cc733", 24116,
                             upstream_path="Analysis/README.md"),
             ),
@@ -185,6 +252,19 @@ def sha256_file(path: str | os.PathLike) -> str:
     return h.hexdigest()
 
 
+#: sha256 of files already hashed in this process, keyed by (absolute path, device, inode, size, mtime_ns): a
+#: file changed since is hashed again (the workflow verifies every dataset each time it is parsed)
+_SHA_CACHE: dict[tuple, str] = {}
+
+
+def _sha256_cached(path: Path) -> str:
+    st = path.stat()
+    key = (str(path.resolve()), st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns)
+    if key not in _SHA_CACHE:
+        _SHA_CACHE[key] = sha256_file(path)
+    return _SHA_CACHE[key]
+
+
 @dataclass
 class Verification:
     name: str
@@ -195,13 +275,17 @@ class Verification:
     missing: list[str]
     #: files present with another sha256
     mismatched: list[str]
+    #: files below the root that the registry does not pin (never read by the workflow), sorted
+    unexpected: list[str] = field(default_factory=list)
 
     @property
     def present(self) -> bool:
-        return self.root.is_dir() and bool(self.ok or self.mismatched)
+        return self.root.is_dir() and bool(self.ok or self.mismatched or self.unexpected)
 
     @property
     def verified(self) -> bool:
+        """Every pinned file present with its sha256 (files the registry does not pin are left out, listed in
+        :attr:`unexpected`)."""
         return not self.missing and not self.mismatched
 
     @property
@@ -209,18 +293,65 @@ class Verification:
         n = len(self.ok) + len(self.missing) + len(self.mismatched)
         if not self.present:
             return "absent"
+        extra = ""
+        if self.unexpected:
+            extra = (f"; {len(self.unexpected)} file(s) the registry does not pin, left out: "
+                     f"{_shortlist(self.unexpected)}")
         if self.verified:
-            return f"present, verified ({n} files)"
+            return f"present, verified ({n} files){extra}"
         parts = []
         if self.missing:
             parts.append(f"{len(self.missing)} missing")
         if self.mismatched:
             parts.append(f"{len(self.mismatched)} with another sha256")
-        return f"present, NOT verified ({', '.join(parts)} of {n} files)"
+        return f"present, NOT verified ({', '.join(parts)} of {n} files){extra}"
+
+    def first_problem(self) -> str:
+        """One line naming the first file that keeps the dataset from verifying ("" when it verifies)."""
+        if self.mismatched:
+            f = self.mismatched[0]
+            want = next(x for x in _spec(self.name).files if x.path == f)
+            return (f"{self.root / f}: sha256 differs from the registry's pin ({want.sha256[:16]}..., "
+                    f"{want.size_bytes} bytes)")
+        if self.missing:
+            return f"{self.root / self.missing[0]}: missing (a file the registry pins)"
+        return ""
+
+
+#: at most this many paths are named in one line; the rest are counted
+SHORTLIST_PATHS = 3
+
+
+def _shortlist(paths: list[str]) -> str:
+    more = len(paths) - SHORTLIST_PATHS
+    return ", ".join(paths[:SHORTLIST_PATHS]) + (f" and {more} more" if more > 0 else "")
+
+
+def _unexpected(spec: DatasetSpec, root: Path) -> list[str]:
+    pinned = {f.path for f in spec.files}
+    if not root.is_dir():
+        return []
+    out = []
+    for dirpath, dirnames, filenames in os.walk(root, followlinks=False):
+        dirnames.sort()
+        rel_dir = Path(dirpath).relative_to(root)
+        for fn in sorted(filenames):
+            rel = (rel_dir / fn).as_posix()
+            if rel not in pinned:
+                out.append(rel)
+        # a symlinked folder is not walked into: it is listed as one unexpected entry unless pinned files lie
+        # below it
+        for d in list(dirnames):
+            if os.path.islink(os.path.join(dirpath, d)):
+                rel = (rel_dir / d).as_posix()
+                if not any(p.startswith(rel + "/") for p in pinned):
+                    out.append(rel + "/")
+    return sorted(out)
 
 
 def verify(name: str, root: str | os.PathLike | None = None) -> Verification:
-    """Check each listed file of dataset ``name`` below ``root`` (default :func:`dataset_root`)."""
+    """Check each listed file of dataset ``name`` below ``root`` (default :func:`dataset_root`), and list the
+    files below it that the registry does not pin."""
     spec = _spec(name)
     root = Path(root) if root is not None else dataset_root(name)
     ok, missing, bad = [], [], []
@@ -228,15 +359,134 @@ def verify(name: str, root: str | os.PathLike | None = None) -> Verification:
         p = root / f.path
         if not p.is_file():
             missing.append(f.path)
-        elif p.stat().st_size != f.size_bytes or sha256_file(p) != f.sha256:
+        elif p.stat().st_size != f.size_bytes or _sha256_cached(p) != f.sha256:
             bad.append(f.path)
         else:
             ok.append(f.path)
-    return Verification(name=name, root=root, ok=ok, missing=missing, mismatched=bad)
+    return Verification(name=name, root=root, ok=ok, missing=missing, mismatched=bad,
+                        unexpected=_unexpected(spec, root))
+
+
+def _unverified_allowed() -> bool:
+    return os.environ.get(EXTERNAL_ENV, "").lower() == "unverified"
+
+
+_WARNED: set[str] = set()
+
+
+def _warn_once(line: str, warn=None) -> None:
+    if line in _WARNED:
+        return
+    _WARNED.add(line)
+    (warn or (lambda m: print(f"warning: {m}", file=sys.stderr)))(line)
+
+
+def check_external(base: str | os.PathLike | None = None, warn=None) -> dict[str, Verification]:
+    """Verify every dataset folder present in ``base`` (default :func:`external_dir`): ``{name: Verification}``
+    of those present and verified.
+
+    :class:`DataError` (one line naming the first file that differs or is missing, and the command that fetches
+    the dataset again) for a dataset that does not verify, unless ``OBSTACLE_PHASE_EXTERNAL=unverified`` (then
+    one warning line and it is returned too). One warning line (``warn``, default stderr) per dataset with
+    files the registry does not pin (left out) and per folder that is no registered dataset (left out).
+    Hidden entries (``.<name>.partial`` of a fetch) are skipped.
+    """
+    base = external_dir(base)
+    out = {}
+    if not base.is_dir():
+        return out
+    for entry in sorted(base.iterdir()):
+        if entry.name.startswith("."):
+            continue
+        if entry.name not in DATASETS:
+            _warn_once(f"{entry}: not a registered dataset (expected one of {', '.join(DATASETS)}); left out",
+                       warn)
+            continue
+        if not entry.is_dir():
+            raise DataError(f"{entry}: is a file; expected the dataset folder {entry.name}/ (remove it and "
+                            f"fetch: obstacle-phase datasets fetch {entry.name} --from DIR)")
+        v = verify(entry.name, entry)
+        if not v.present:
+            continue
+        if not v.verified:
+            fix = (f"fetch it again: obstacle-phase datasets fetch {entry.name} --force --from DIR, or remove "
+                   f"{entry}")
+            if not _unverified_allowed():
+                raise DataError(f"{v.first_problem()}; dataset {entry.name} {v.status.split(';')[0]}: expected "
+                                f"the pinned files ({fix})")
+            _warn_once(f"{entry}: dataset NOT verified ({v.first_problem()}); used because {EXTERNAL_ENV}="
+                       "unverified", warn)
+        if v.unexpected:
+            _warn_once(f"{entry}: {len(v.unexpected)} file(s) the registry does not pin, left out (unverified): "
+                       f"{_shortlist(v.unexpected)}", warn)
+        out[entry.name] = v
+    return out
+
+
+def _dataset_of(path: Path, base: Path) -> tuple[str, str] | None:
+    """(dataset name, path relative to its root) of ``path`` below ``base``, or None."""
+    try:
+        rel = Path(os.path.abspath(path)).relative_to(os.path.abspath(base))
+    except ValueError:
+        return None
+    if not rel.parts or rel.parts[0] not in DATASETS:
+        return None
+    return rel.parts[0], Path(*rel.parts[1:]).as_posix() if len(rel.parts) > 1 else ""
+
+
+def keep_verified(paths, base: str | os.PathLike | None = None, warn=None) -> list[str]:
+    """The ``paths`` (files below ``base``, default :func:`external_dir`) that the registry pins and whose
+    dataset verifies (:func:`check_external`), in their order; every other path is left out (the warnings
+    of :func:`check_external` name them). :class:`DataError` as :func:`check_external` for a dataset that
+    does not verify."""
+    base = external_dir(base)
+    paths = [str(p) for p in paths]
+    if not paths:
+        return []
+    checked = check_external(base, warn)
+    out = []
+    for p in paths:
+        where = _dataset_of(Path(p), base)
+        if where is None or where[0] not in checked:
+            continue
+        v = checked[where[0]]
+        if where[1] in v.ok or (_unverified_allowed() and where[1] in v.mismatched):
+            out.append(p)
+    return out
+
+
+def is_pinned(path: str | os.PathLike, base: str | os.PathLike | None = None) -> bool:
+    """True when ``path`` (below ``base``, default :func:`external_dir`) is a file the registry pins, or a folder
+    holding at least one file and only files the registry pins. Says nothing about the contents: whether the
+    pinned files match their sha256 is :func:`check_external`'s (or :func:`verify`'s) answer."""
+    base = external_dir(base)
+    where = _dataset_of(Path(path), base)
+    if where is None:
+        return False
+    name, rel = where
+    pinned = {f.path for f in DATASETS[name].files}
+    p = Path(path)
+    if not p.is_dir():
+        return rel in pinned
+    root = os.path.abspath(base / name)
+    files = [Path(os.path.relpath(os.path.join(d, f), root)).as_posix() for d, _, fs in os.walk(os.path.abspath(p))
+             for f in fs]
+    return bool(files) and all(f in pinned for f in files)
+
+
+def _check_target(target: Path) -> None:
+    """A fetch writes only a folder of its own: a symbolic link or a file at ``target`` is one line, even with
+    --force (never deleted, nor is a link's target replaced)."""
+    if target.is_symlink():
+        raise DataError(f"{target}: is a symbolic link (to {os.readlink(target)}); expected a folder the fetch "
+                        "owns: remove the link first (its target is never replaced)")
+    if target.exists() and not target.is_dir():
+        raise DataError(f"{target}: is a file; expected the dataset folder: move or remove it first")
 
 
 def _install(spec: DatasetSpec, source_of, target: Path, force: bool) -> Path:
     """Copy each file from ``source_of(file) -> Path`` into a partial folder, verify, rename to ``target``."""
+    _check_target(target)
     if target.exists():
         if verify(spec.name, target).verified and not force:
             return target
@@ -292,6 +542,7 @@ def fetch_upstream(name: str, base: str | os.PathLike | None = None, force: bool
     spec = _spec(name)
     url = url or spec.upstream_url
     target = dataset_root(name, base)
+    _check_target(target)
     if target.exists() and verify(name, target).verified and not force:
         return target
     if shutil.which("git") is None:
