@@ -59,8 +59,8 @@ def test_an_extra_subject_folder_is_listed_and_left_out(toy, capsys):
     said = []
     kept = reg.keep_verified(_books(toy), toy, said.append)
     assert len(_books(toy)) == 3 and kept == [b for b in _books(toy) if "AB09" not in b]
-    assert said == [f"{toy / 'toy'}: 1 file(s) the registry does not pin, left out (unverified): "
-                    "Datasets/AB09/Left.xlsx"]
+    assert said == [(f"{toy / 'toy'}: 1 file(s) the registry does not pin, left out (unverified): "
+                     "Datasets/AB09/Left.xlsx")]
     v = reg.verify("toy", toy / "toy")
     assert v.verified and v.unexpected == ["Datasets/AB09/Left.xlsx"]
     assert main(["datasets", "list", "--dir", str(toy)]) == 0  # `datasets list` says so too
