@@ -14,7 +14,9 @@ from obstacle_phase.datasets import registry as reg
 from obstacle_phase.errors import DataError
 
 REPO = Path(__file__).resolve().parents[1]
-SHARED = next((p for p in (REPO.parent / "shared" / "datasets", Path("/work/shared/datasets")) if p.is_dir()), None)
+#: the mirror beside the clone, else the fetched copies (``obstacle-phase datasets fetch``, as .ci/run does:
+#: the same layout, each file verified when it was copied)
+SHARED = next((p for p in (REPO.parent / "shared" / "datasets", REPO / "data" / "external") if p.is_dir()), None)
 
 
 def test_registry_lists_the_three_sets_pinned_with_hashes(monkeypatch, tmp_path):
@@ -171,5 +173,7 @@ def test_fetch_fills_the_working_directorys_workflow_not_the_installed_package(m
 @pytest.mark.skipif(SHARED is None, reason="no ../shared/datasets mirror")
 @pytest.mark.parametrize("name", list(reg.DATASETS))
 def test_the_shared_mirror_verifies_against_the_registry(name):
+    if not (SHARED / name).is_dir():
+        pytest.skip(f"{name} not in {SHARED}")
     v = reg.verify(name, SHARED / name)
     assert v.verified, v.status

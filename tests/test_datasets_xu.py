@@ -114,7 +114,12 @@ def test_missing_workbook_names_it(tmp_path):
         load_xu_swings(tmp_path)
 
 
-REAL = Path(os.environ.get("OBSTACLE_PHASE_XU_ROOT", "/work/shared/datasets/xu2025-cross-obstacle"))
+REPO = Path(__file__).resolve().parents[1]
+#: $OBSTACLE_PHASE_XU_ROOT, else the fetched copy (``obstacle-phase datasets fetch``, as .ci/run does), else the
+#: mirror beside the clone
+REAL = Path(os.environ.get("OBSTACLE_PHASE_XU_ROOT") or next(
+    (p for p in (REPO / "data" / "external" / "xu2025-cross-obstacle",
+                 REPO.parent / "shared" / "datasets" / "xu2025-cross-obstacle") if p.is_dir()), REPO / "none"))
 
 
 @pytest.mark.skipif(not (REAL / "Datasets").is_dir(), reason="Xu 2025 data not present")

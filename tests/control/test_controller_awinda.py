@@ -24,8 +24,9 @@ from obstacle_phase.control.realdata import (
 )
 
 REPO = Path(__file__).resolve().parents[2]
-CANDIDATES = [Path("/work/shared/datasets/awinda-obstacle-laps"), REPO.parent / "shared" / "datasets" /
-              "awinda-obstacle-laps"]
+#: the fetched copy (``obstacle-phase datasets fetch``, as .ci/run does), else the mirror beside the clone
+CANDIDATES = [REPO / "data" / "external" / "awinda-obstacle-laps",
+              REPO.parent / "shared" / "datasets" / "awinda-obstacle-laps"]
 ROOT = next((p for p in CANDIDATES if (p / "Data" / "Awinda IMUs" / "Test 4").is_dir()), None)
 
 pytestmark = pytest.mark.skipif(ROOT is None, reason="Awinda laps not present (shared/datasets/awinda-obstacle-laps)")

@@ -22,9 +22,10 @@ from obstacle_phase.io.config import ImportConfig
 from obstacle_phase.io.recording import RecordingError
 from obstacle_phase.io.xsens import read_xsens
 
-SHARED_AWINDA = Path(__file__).resolve().parents[2] / ".." / "shared" / "datasets" / "awinda-obstacle-laps"
-if not SHARED_AWINDA.is_dir():
-    SHARED_AWINDA = Path("/work/shared/datasets/awinda-obstacle-laps")
+#: the fetched copy (``obstacle-phase datasets fetch``, as .ci/run does), else the mirror beside the clone
+SHARED_AWINDA = next((p for p in (Path(__file__).resolve().parents[2] / "data" / "external" / "awinda-obstacle-laps",
+                                  Path(__file__).resolve().parents[3] / "shared" / "datasets" / "awinda-obstacle-laps")
+                      if p.is_dir()), Path("none"))
 
 
 @pytest.fixture

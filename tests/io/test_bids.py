@@ -21,8 +21,9 @@ from obstacle_phase.io.recording import ANKLE_FROM_MARKER, RecordingError, is_mo
 from obstacle_phase.kinematics import leg_angles_deg, trial_angles
 
 REPO = Path(__file__).resolve().parents[2]
-SHARED_KIEL = next((p for p in (REPO.parent / "shared" / "datasets" / "kiel2021-obstacle-bids",
-                                Path("/work/shared/datasets/kiel2021-obstacle-bids")) if p.is_dir()), None)
+#: the fetched copy (``obstacle-phase datasets fetch``, as .ci/run does), else the mirror beside the clone
+SHARED_KIEL = next((p for p in (REPO / "data" / "external" / "kiel2021-obstacle-bids",
+                                REPO.parent / "shared" / "datasets" / "kiel2021-obstacle-bids") if p.is_dir()), None)
 FWD, UP = np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0])
 OMC = "sub-pp003_task-obstacleHigh_tracksys-omc"
 
