@@ -384,6 +384,8 @@ def snakemake_overrides(config: dict) -> list[str]:
 
     ``overrides=[...]`` is the documented form; ``overrides=noise.rate_hz=150`` (one string) counts as a list of
     one, and every other key ``K=V`` (``--config seed=1``) becomes the override ``K=V``, so no key is ignored.
+    A nested mapping, as a ``--configfile`` YAML writes it (``noise: {sigma_deg_step: 0.5}``), becomes one
+    override per leaf (``noise.sigma_deg_step=0.5``).
     """
     out: list[str] = []
     for key, value in config.items():
@@ -394,8 +396,17 @@ def snakemake_overrides(config: dict) -> list[str]:
                                   f'\'overrides=["noise.rate_hz=150"]\', got {value!r}')
             out.extend(values)
         else:
-            out.append(f"{key}={_hydra_value(value)}")
+            out.extend(f"{k}={_hydra_value(v)}" for k, v in _leaves(str(key), value))
     return out
+
+
+def _leaves(key: str, value) -> list[tuple[str, Any]]:
+    """``(dotted key, value)`` of every leaf below ``key`` of a nested mapping (a list is one leaf)."""
+    if not isinstance(value, dict):
+        return [(key, value)]
+    if not value:
+        raise ConfigError(f"config: {key}: an empty mapping sets nothing; expected {key}: {{FIELD: VALUE}}")
+    return [leaf for k, v in value.items() for leaf in _leaves(f"{key}.{k}", v)]
 
 
 def _hydra_value(v) -> str:
@@ -403,6 +414,8 @@ def _hydra_value(v) -> str:
         return "true" if v else "false"
     if isinstance(v, (list, tuple)):
         return "[" + ",".join(_hydra_value(x) for x in v) + "]"
+    if isinstance(v, dict):  # an item of a list of mappings (data.subjects): Hydra's {k:v,...}
+        return "{" + ",".join(f"{k}:{_hydra_value(x)}" for k, x in v.items()) + "}"
     if v is None:
         return "null"
     return str(v)

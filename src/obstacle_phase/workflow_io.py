@@ -8,9 +8,14 @@ loaded with the command line's Hydra overrides as ``config={"overrides": [...]}`
 is this file is taken by name, and its wildcards are filled from ``wildcards.NAME=VALUE`` arguments. So a
 rule and its standalone run cannot disagree on paths, params or which config sections they carry.
 
+Standalone, the workflow folder is the one the script lies in (``<root>/workflow/scripts/x.py``), so a copy of
+the workflow runs in the copy; ``--help`` says how to run the script and which rule it is, ``--cfg job``
+prints the resolved config for the overrides given (Hydra's flag) and runs nothing, and an input that is not
+there yet is one line naming the ``snakemake`` command that builds it.
+
 Either way :func:`stage_main`:
-- sets up logging to the rule's log file (standalone: ``<log>.standalone.log``) and stderr, and gives a
-  progress bar that writes there;
+- sets up logging to the rule's log file (standalone: ``<log>.standalone.log``, named on stderr at the start
+  and the end) and stderr, and gives a progress bar that writes there;
 - hands ``main`` temporary output paths beside the real ones and renames them into place only when ``main``
   returned, so a failed run leaves every earlier output as it was and removes only what it wrote itself;
 - turns the expected errors (bad recordings, bad config, bad data: any :class:`UserFacingError`) into one
@@ -146,6 +151,15 @@ def _workflow(overrides: tuple[str, ...], root: Path):
     return wf
 
 
+def _script_rules(wf, name: str) -> list:
+    """The rules whose ``script:`` is ``name``; of several (angles.py: angles, kiel_angles), the one named
+    after it."""
+    rules = [r for r in wf.rules if r.script is not None and Path(str(r.script)).name == name]
+    if len(rules) > 1:
+        rules = [r for r in rules if r.name == Path(name).stem]
+    return rules
+
+
 def snakefile_job(script: str | Path, overrides: list[str], wildcards: dict[str, str],
                   root: Path = REPO_ROOT):
     """The Snakefile's own job for ``script``: ``(rule name, input, output, params, log, threads, wildcards)``.
@@ -160,9 +174,7 @@ def snakefile_job(script: str | Path, overrides: list[str], wildcards: dict[str,
     from snakemake.dag import DAG  # after snakemake.api (import order)
     from snakemake.jobs import Job
 
-    rules = [r for r in wf.rules if r.script is not None and Path(str(r.script)).name == name]
-    if len(rules) > 1:  # a script several rules run (angles.py: angles, kiel_angles): the one named after it
-        rules = [r for r in rules if r.name == Path(name).stem]
+    rules = _script_rules(wf, name)
     if len(rules) != 1:
         raise ConfigError(f"{name}: expected exactly one rule with script {name!r} in {root}/Snakefile with "
                           f"this config, found {[r.name for r in rules]} (a rule defined only when its data "
@@ -180,9 +192,81 @@ def snakefile_job(script: str | Path, overrides: list[str], wildcards: dict[str,
             [str(x) for x in job.log], int(job.threads), _names(job.wildcards))
 
 
-def _standalone(script: str | Path, argv: list[str]) -> StageRun:
+def script_root(script: str | Path) -> Path:
+    """The workflow folder of a standalone script: ``<root>`` of ``<root>/workflow/scripts/<name>.py`` when it
+    holds a Snakefile (a checkout or a copy of the workflow), else the installed package's checkout."""
+    root = Path(script).resolve().parents[2]
+    return root if (root / "Snakefile").is_file() else REPO_ROOT
+
+
+def standalone_help(script: str | Path, root: Path) -> str:
+    """``--help`` of a standalone script: how to run it, and its rule's job when the workflow loads."""
+    name = Path(script).name
+    lines = [f"usage: python workflow/scripts/{name} [--help] [--cfg job] [KEY=VALUE ...] [wildcards.NAME=VALUE ...]",
+             "",
+             f"Runs the Snakefile's job for {name} on its own, in {root}: the same inputs, outputs and params as",
+             "`snakemake` would give it. Arguments:",
+             "  KEY=VALUE              a Hydra override of the config (noise.sigma_deg_step=0.5, experiment=quick)",
+             "  wildcards.NAME=VALUE   a wildcard of the rule's output (wildcards.chunk=0)",
+             "  --cfg job              print the resolved config for these overrides and run nothing",
+             "  --help, -h             this text"]
+    try:
+        rules = _script_rules(_workflow((), root), name)
+    except UserFacingError:
+        rules = []
+    if len(rules) != 1:
+        return "\n".join(lines)
+    (rule,) = rules
+    lines += ["", f"rule {rule.name}" + (f" (wildcards: {', '.join(sorted(rule.wildcard_names))})"
+                                           if rule.wildcard_names else ""),
+              "  output: " + ", ".join(str(o) for o in rule.output),
+              "  log:    " + (", ".join(str(x) for x in rule.log) + " (standalone: <log>.standalone.log)"
+                            if rule.log else "none")]
+    return "\n".join(lines)
+
+
+def resolved_config_yaml(overrides: list[str]) -> str:
+    """The composed config for ``overrides`` as YAML (``--cfg job``)."""
+    from omegaconf import OmegaConf
+
+    from obstacle_phase.config import compose_config
+
+    return OmegaConf.to_yaml(compose_config(list(overrides)), resolve=True)
+
+
+def _producer(path: str, root: Path, overrides: list[str]) -> str | None:
+    """The rule of the workflow (with ``overrides``) that writes ``path``, if one does."""
+    try:
+        wf = _workflow(tuple(overrides), root)
+    except UserFacingError:
+        return None
+    for r in wf.rules:
+        if r.name != "all" and r.is_producer(path):
+            return r.name
+    return None
+
+
+def missing_inputs_message(rule: str, inp: dict, root: Path, overrides: list[str]) -> str | None:
+    """One line for a standalone job whose inputs are not all there yet: the first missing one, the rule that
+    writes it and the ``snakemake`` command that builds it (with this run's overrides)."""
+    missing = [str(p) for v in inp.values() for p in _paths(v) if not (root / p).exists()]
+    if not missing:
+        return None
+    first = missing[0]
+    producer = _producer(first, root, overrides)
+    config = (" --config 'overrides=[" + ",".join(f'"{o}"' for o in overrides) + "]'") if overrides else ""
+    more = f" (and {len(missing) - 1} more)" if len(missing) > 1 else ""
+    by = f" (written by rule {producer})" if producer else ""
+    return (f"rule {rule}: input {first}: missing{more}{by}; build it first: snakemake -c2 {first}{config}")
+
+
+def _standalone(script: str | Path, argv: list[str], root: Path | None = None) -> StageRun:
+    root = script_root(script) if root is None else root
     overrides, wildcards = split_argv(argv)
-    rule, inp, out, params, logs, threads, wc = snakefile_job(script, overrides, wildcards)
+    rule, inp, out, params, logs, threads, wc = snakefile_job(script, overrides, wildcards, root=root)
+    message = missing_inputs_message(rule, inp, root, overrides)
+    if message:
+        raise DataError(message)
     threads = int(os.environ.get("OBSTACLE_PHASE_THREADS", min(threads, os.cpu_count() or 1)))
     log_path = None
     if logs:
@@ -249,20 +333,40 @@ def stage_main(
     used: the rule is the one declaration. They are accepted so that a script written the old way still
     runs; ``tests/workflow/test_scripts.py`` fails on any script that still passes them.
     """
-    if snakemake is not None:
+    standalone = snakemake is None
+    if not standalone:
         run = _from_snakemake(snakemake)  # Snakemake already runs us in the workflow's workdir
     else:
-        os.chdir(REPO_ROOT)
         script = sys.argv[0] if argv is None else main.__code__.co_filename
+        args = list(sys.argv[1:] if argv is None else argv)
+        root = script_root(script)
+        os.chdir(root)
         try:
-            run = _standalone(script, list(sys.argv[1:] if argv is None else argv))
+            if {"-h", "--help"} & set(args):
+                print(standalone_help(script, root))
+                sys.exit(0)
+            if "--cfg" in args:
+                i = args.index("--cfg")
+                if args[i + 1:i + 2] != ["job"]:
+                    raise ConfigError("--cfg: expected `--cfg job` (print the resolved config)")
+                overrides, _ = split_argv(args[:i] + args[i + 2:])
+                print(resolved_config_yaml(overrides), end="")
+                sys.exit(0)
+            flags = [a for a in args if a.startswith("-")]
+            if flags:
+                raise ConfigError(f"{flags[0]}: unknown option (expected KEY=VALUE overrides, "
+                                  "wildcards.NAME=VALUE, --cfg job or --help)")
+            run = _standalone(script, args, root)
         except UserFacingError as exc:
             print(f"error: {' '.join(str(exc).split())}", file=sys.stderr)
             sys.exit(1)
     run._log_stream = _setup_logging(run.log)
+    if standalone and run.log is not None:
+        print(f"rule {run.stage}: log {run.log}", file=sys.stderr)
     pairs = _stage_outputs(run)
     t0 = time.perf_counter()
     log.info("stage %s: start (threads=%d)", run.stage, run.threads)
+    where = f" (log: {run.log})" if standalone and run.log is not None else ""
     try:
         main(run)
         _commit(pairs)
@@ -270,10 +374,15 @@ def stage_main(
         msg = " ".join(str(exc).split())
         log.error("%s", msg)
         _remove(t for t, _ in pairs)
-        print(f"error: {msg}", file=sys.stderr)
+        print(f"error: {msg}{where}", file=sys.stderr)
         sys.exit(1)
     except BaseException:
         log.error("stage %s failed:\n%s", run.stage, traceback.format_exc())
         _remove(t for t, _ in pairs)
+        if where:
+            print(f"rule {run.stage}: failed{where}", file=sys.stderr)
         raise
-    log.info("stage %s: done in %.1f s", run.stage, time.perf_counter() - t0)
+    took = time.perf_counter() - t0
+    log.info("stage %s: done in %.1f s", run.stage, took)
+    if standalone:
+        print(f"rule {run.stage}: done in {took:.1f} s{where}", file=sys.stderr)

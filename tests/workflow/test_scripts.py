@@ -9,12 +9,14 @@ from __future__ import annotations
 
 import ast
 import os
+import re
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 from obstacle_phase import paths as P
 from obstacle_phase.errors import ConfigError
@@ -139,9 +141,47 @@ def test_angles_with_a_missing_manifest_keeps_the_earlier_angles(copy):
     finally:
         manifest.write_bytes(saved)
     assert proc.returncode == 1
-    assert proc.stderr.strip().splitlines()[-1] == f"error: {P.SYNTH_MANIFEST}: manifest not found"
+    assert proc.stderr.strip().splitlines() == [
+        (f"error: rule angles: input {P.SYNTH_MANIFEST}: missing (written by rule synthesize); build it first: "
+         f"snakemake -c2 {P.SYNTH_MANIFEST}")]
     assert _snapshot(root, P.ANGLES, P.TRIALS) == before
     assert _leftovers((root / P.ANGLES).parent) == []
+
+
+def test_a_missing_input_names_the_command_with_this_runs_overrides(copy):
+    root, env = copy
+    proc = _run(root, env, "noise_sweep.py", "experiment=quick")
+    assert proc.returncode == 1
+    (line,) = proc.stderr.strip().splitlines()
+    assert line.startswith("error: rule noise_sweep: input results/noise/chunk_0.csv: missing (and 1 more) "
+                           "(written by rule noise_chunk); build it first: snakemake -c2 results/noise/chunk_0.csv")
+    assert line.endswith(""" --config 'overrides=["experiment=quick"]'""")
+
+
+def test_help_and_cfg_job_print_and_run_nothing(copy):
+    root, env = copy
+    before = sorted(p.name for p in (root / P.LOGS).iterdir())
+    # the package imported from elsewhere (the checkout's src/): the script still runs in its own workflow folder
+    other = dict(env, PYTHONPATH=str(REPO / "src"))
+    proc = _run(root, other, "angles.py", "--help")
+    assert proc.returncode == 0 and proc.stderr == ""
+    text = " ".join(proc.stdout.split())
+    assert text.startswith("usage: python workflow/scripts/angles.py [--help] [--cfg job]")
+    assert f"on its own, in {root}:" in text and "rule angles output: results/angles/angles.parquet" in text
+    assert "log: results/logs/angles.log (standalone: <log>.standalone.log)" in text
+    proc = _run(root, env, "angles.py", "--cfg", "job", "angles.gap_fill_max_frames=7", "experiment=quick")
+    assert proc.returncode == 0, proc.stderr
+    cfg = yaml.safe_load(proc.stdout)
+    assert cfg["angles"]["gap_fill_max_frames"] == 7 and cfg["synth"]["trials_per_subject"] == 8
+    assert set(cfg) >= {"seed", "data", "synth", "angles", "noise"}
+    for bad, expected in ((["--cfg"], "--cfg: expected `--cfg job`"), (["--cfg", "hydra"], "--cfg: expected"),
+                          (["--verbose"], "--verbose: unknown option"),
+                          (["--cfg", "job", "angles.gap_fill_max_frames=-1"], "angles.gap_fill_max_frames")):
+        proc = _run(root, env, "angles.py", *bad)
+        assert proc.returncode == 1 and proc.stdout == "", bad
+        (line,) = proc.stderr.strip().splitlines()
+        assert line.startswith("error: ") and expected in line and "Lexer" not in line, line
+    assert sorted(p.name for p in (root / P.LOGS).iterdir()) == before  # nothing ran, no log written
 
 
 def test_index_raw_after_a_subjects_error_keeps_the_earlier_manifest(copy):
@@ -172,7 +212,11 @@ def test_a_run_that_succeeds_replaces_its_outputs(copy):
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert out.stat().st_mtime_ns > old
     assert _leftovers(out.parent) == []
-    assert (root / P.LOGS / "angles.standalone.log").exists()
+    log = f"{P.LOGS}/angles.standalone.log"
+    assert (root / log).exists()
+    lines = proc.stderr.strip().splitlines()
+    assert lines[0] == f"rule angles: log {log}"
+    assert re.fullmatch(rf"rule angles: done in [0-9.]+ s \(log: {re.escape(log)}\)", lines[-1])
 
 
 def test_table_writing_and_simulation_modules_do_not_import_matplotlib():
