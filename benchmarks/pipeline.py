@@ -1,26 +1,32 @@
-"""Pipeline benchmark (issue 5, "speed and scale"): wall time and peak memory of the workflow.
+"""Pipeline benchmark: wall time and peak memory of the workflow, and the scheduler keeping to its cores.
 
 In a temporary copy of the repository (Snakefile, workflow/, conf/, src/; nothing in the working tree's
 results/ is touched) it runs, and prints one line each:
 
-1. ``snakemake -c2 all`` from nothing (the issue's goal: within 20 minutes, peak memory under 4 GB on a
-   2-core machine with the default config);
+1. ``snakemake -c2 all --verbose`` from nothing (goal: within 20 minutes, peak memory under 4 GB on a
+   2-core machine with the default config), and the most free cores the scheduler reported before a job
+   selection (its ``--verbose`` resources lines: at most 2, else the Snakemake release oversubscribes);
 2. the noise sweep alone (``noise_chunk`` jobs and what reads them, ``--forcerun noise_chunk``) with ``-c1``
    and then with ``-c2``, and the speedup of ``-c2`` over ``-c1`` (goal: at least 1.6x).
 
 Peak memory is the largest sum of resident set sizes over snakemake's whole process tree (every job's
-Python), sampled every 0.2 s with psutil.
+Python), sampled every 0.2 s with psutil. The machine's load average (``os.getloadavg``) is printed before
+and after: a figure measured beside other work says so.
 
     python benchmarks/pipeline.py                       # default config (the paper's sizes)
     python benchmarks/pipeline.py --overrides experiment=quick
     python benchmarks/pipeline.py --overrides experiment=quick --sweep-overrides noise.sigma_deg_step=0.025 \
         noise.seeds_per_level=5 noise.n_chunks=8      # the paper's sweep size on the quick data and model
+    python benchmarks/pipeline.py --external data/external --keep   # with the public datasets; keeps the copy
+                                                                    # (its results/tables/headline.md)
 """
 
 from __future__ import annotations
 
 import argparse
+import ast
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -33,12 +39,25 @@ import psutil
 REPO = Path(__file__).resolve().parents[1]
 
 
-def copy_repo(dest: Path) -> Path:
+def copy_repo(dest: Path, external: Path | None = None) -> Path:
     shutil.copy(REPO / "Snakefile", dest / "Snakefile")
     for d in ("workflow", "conf", "src"):
         shutil.copytree(REPO / d, dest / d, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info",
                                                                              ".snakemake"))
+    if external is not None:
+        shutil.copytree(external, dest / "data" / "external")
     return dest
+
+
+def most_free_cores(log_text: str) -> int | None:
+    """The largest ``_cores`` the scheduler reported free before a job selection (``--verbose`` log)."""
+    found = [int(ast.literal_eval(m)["_cores"])
+             for m in re.findall(r"Resources before job selection: (\{[^}]*\})", log_text)]
+    return max(found) if found else None
+
+
+def load() -> str:
+    return "load average " + " / ".join(f"{x:.2f}" for x in os.getloadavg()) + " (1 / 5 / 15 min)"
 
 
 def tree_rss_bytes(proc: psutil.Process) -> int:
@@ -85,17 +104,24 @@ def main(argv=None) -> int:
                     help="extra overrides for the timed noise sweep only, e.g. noise.sigma_deg_step=0.025 "
                          "noise.seeds_per_level=5 noise.n_chunks=8 (the default sweep on quick data)")
     ap.add_argument("--keep", action="store_true", help="keep the temporary copy and print its path")
+    ap.add_argument("--external", type=Path, default=None,
+                    help="a data/external folder to copy in (the public datasets: the real-data outputs are built)")
     args = ap.parse_args(argv)
 
     tmp = Path(tempfile.mkdtemp(prefix="obstacle_phase_bench_"))
-    root = copy_repo(tmp)
+    root = copy_repo(tmp, args.external)
     env = dict(os.environ, PYTHONPATH=str(root / "src"))
     label = " ".join(args.overrides) or "default config"
-    print(f"pipeline benchmark ({label}) in {root}; {os.cpu_count()} cores", flush=True)
+    datasets = "with the datasets of " + str(args.external) if args.external else "no real datasets"
+    print(f"pipeline benchmark ({label}, {datasets}) in {root}; {os.cpu_count()} cores; {load()}", flush=True)
     try:
-        wall, peak, rc = timed_run(snakemake_cmd(root, 2, ["all"], args.overrides), root, env)
+        wall, peak, rc = timed_run(snakemake_cmd(root, 2, ["all"], args.overrides, extra=["--verbose"]), root, env)
         print(f"snakemake -c2 all (from nothing): {wall:.1f} s wall, peak {peak / 2**20:.0f} MiB"
               f"{'' if rc == 0 else f'  FAILED (exit {rc}), see {root}/benchmark_snakemake.log'}", flush=True)
+        free = most_free_cores((root / "benchmark_snakemake.log").read_text(encoding="utf-8", errors="replace"))
+        print(f"scheduler: at most {free} free cores before a job selection (of 2: "
+              f"{'kept to its cores' if free is not None and free <= 2 else 'OVERSUBSCRIBED'}); {load()}",
+              flush=True)
         if rc != 0:
             return rc
         times = {}
@@ -109,7 +135,7 @@ def main(argv=None) -> int:
             if rc != 0:
                 return rc
         sweep = " ".join(args.sweep_overrides) or "same config"
-        print(f"noise sweep ({sweep}) speedup -c2 over -c1: {times[1] / times[2]:.2f}x", flush=True)
+        print(f"noise sweep ({sweep}) speedup -c2 over -c1: {times[1] / times[2]:.2f}x; {load()}", flush=True)
     finally:
         if args.keep:
             print(f"kept {root}")

@@ -5,9 +5,12 @@ from the free cores but was credited back when it ended, so after two single job
 once, and on the workflow's own DAG up to seven. This test runs a toy workflow of the same shape (two lone jobs
 one after the other, then a fan-out of one-core jobs, a fan-out of two-core jobs and a join) under ``--cores 2``;
 every job writes its start and end times, and at no instant may the running jobs' threads add up to more than
-the cores given.
+the cores given; and the free cores the scheduler reports (``--verbose``: "Resources before job selection")
+never exceed them (under 9.15 they grew 2 -> 3 -> 4).
 """
 
+import ast
+import re
 import subprocess
 import sys
 
@@ -64,6 +67,12 @@ def _max_threads_running(intervals: list[tuple[int, float, float]]) -> int:
     return peak
 
 
+def free_cores(log: str) -> list[int]:
+    """The scheduler's free ``_cores`` before each job selection, from a ``snakemake --verbose`` log."""
+    return [int(ast.literal_eval(m)["_cores"]) for m in re.findall(r"Resources before job selection: (\{[^}]*\})",
+                                                                     log)]
+
+
 def test_overlap_count_sees_concurrent_jobs():
     """The overlap count itself: two one-core jobs side by side and a two-core job after them make 2, one job
     starting as another ends does not overlap it."""
@@ -76,7 +85,7 @@ def test_snakemake_runs_no_more_jobs_than_cores(tmp_path):
     (tmp_path / "Snakefile").write_text(SNAKEFILE)
     (tmp_path / "job.py").write_text(JOB)
     r = subprocess.run([sys.executable, "-m", "snakemake", "--cores", str(CORES), "--directory", str(tmp_path),
-                        "-s", str(tmp_path / "Snakefile"), "--quiet", "all"],
+                        "-s", str(tmp_path / "Snakefile"), "--verbose", "all"],
                        check=False, capture_output=True, text=True, timeout=240)
     assert r.returncode == 0, r.stderr[-2000:]
     intervals = []
@@ -88,3 +97,5 @@ def test_snakemake_runs_no_more_jobs_than_cores(tmp_path):
     assert peak <= CORES, f"jobs using {peak} cores ran at once under --cores {CORES}: {sorted(intervals)}"
     # the fan-out did run in parallel (a serial scheduler would pass the bound and test nothing of the sharing)
     assert peak == CORES
+    cores = free_cores(r.stdout + r.stderr)
+    assert cores and max(cores) <= CORES, f"free cores before job selection: {cores}"
