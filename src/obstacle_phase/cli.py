@@ -321,8 +321,15 @@ def _osl_arguments(p: argparse.ArgumentParser) -> None:
 def _osl_run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from obstacle_phase.control.osl import RecordingSource, osl_replay, require_opensourceleg
+    from obstacle_phase.control.osl import (
+        RecordingSource,
+        check_actuator_arguments,
+        osl_replay,
+        require_opensourceleg,
+    )
 
+    check_actuator_arguments(rate_hz=args.rate_hz, gear_ratio=args.gear_ratio, knee_zero_rad=args.knee_zero_rad,
+                             max_s=args.max_s)
     require_opensourceleg()
     rec = Path(args.recording)
     if not rec.exists():

@@ -123,25 +123,44 @@ def test_predictor_refusing_its_inputs_holds_the_safe_set_point_and_says_why(wal
     assert sum(1 for a, b in itertools.pairwise(cmds) if a.state != "fault" and b.state == "fault") == N_TRIALS
 
 
-def test_invalid_estimates_longer_than_max_invalid_s_fault_shorter_ones_hold(walk):
+def test_a_dropout_in_the_crossing_holds_the_set_point_and_resumes_a_longer_one_ramps_to_the_safe_knee(walk):
     w, truths, ds = walk
     tr = truths[0]
     mid = 0.5 * (tr["onset_t_s"] + tr["end_t_s"])
-    cfg = ControllerConfig(max_invalid_s=0.1)
-    # a 50 ms dropout in the crossing: the set point is held, no fault
-    short = run(CrossingController(OraclePredictor(ds), cfg), w, nan_at=(mid, mid + 0.05))
-    held = [c for c in short if mid <= c.t_s < mid + 0.05]
-    assert held and all(not c.valid and c.state == "crossing" for c in held)
-    assert len({c.knee_set_point_deg for c in held}) == 1 and "not finite" in held[0].reason
+    cfg = ControllerConfig(max_crossing_dropout_s=0.3)
+    # a 250 ms dropout (NaN thigh samples) in the crossing: the set point is held, and the crossing resumes
+    short = run(CrossingController(OraclePredictor(ds), cfg), w, nan_at=(mid, mid + 0.25))
+    held = [c for c in short if mid <= c.t_s < mid + 0.25]
+    assert held and all(not c.valid and c.state == "crossing" for c in held) and "not finite" in held[0].reason
+    assert len({c.knee_set_point_deg for c in held[3:]}) == 1  # (the ramp may finish its last steps first)
+    after = [c for c in short if mid + 0.25 <= c.t_s <= tr["end_t_s"] - 0.05]
+    assert after and all(c.valid and c.state == "crossing" for c in after)
     assert not any(c.state == "fault" for c in short)
-    # a 300 ms dropout: fault after 0.1 s, with the reason
-    long = run(CrossingController(OraclePredictor(ds), cfg), w, nan_at=(mid, mid + 0.3))
+    # a 500 ms dropout: the crossing ends after max_crossing_dropout_s, the command ramps to the safe knee
+    long = run(CrossingController(OraclePredictor(ds), cfg), w, nan_at=(mid, mid + 0.5))
     f = [c for c in long if c.state == "fault"]
     # counted from the last valid sample, up to one 150 Hz period before the dropout
-    assert f and mid + 0.1 - 1 / 150 <= f[0].t_s <= mid + 0.1 + 0.02
-    assert f[0].reason.startswith("no valid estimate for") and f[0].knee_set_point_deg == cfg.safe_knee_deg
+    assert f and mid + 0.3 - 1 / 150 <= f[0].t_s <= mid + 0.3 + 0.02
+    assert f[0].reason.startswith("dropout of") and "max_crossing_dropout_s" in f[0].reason
+    knee = np.array([c.knee_set_point_deg for c in long])
+    t = np.array([c.t_s for c in long])
+    assert np.all(np.abs(np.diff(knee)) <= cfg.max_knee_rate_deg_s * np.diff(t) + 1e-9)
+    assert f[0].knee_set_point_deg > 60.0 and any(c.knee_set_point_deg == cfg.safe_knee_deg for c in f)
     # and the walk goes on: the later crossings are still entered
     assert len([c for c in entries(long) if c.t_s > truths[1]["start_t_s"]]) == N_TRIALS - 1
+
+
+def test_outside_a_crossing_no_valid_estimate_for_max_invalid_s_faults_and_the_fault_ends_by_itself(walk):
+    w, truths, ds = walk
+    t0 = truths[0]["start_t_s"] + 0.5  # standing, before the first step
+    cfg = ControllerConfig(max_invalid_s=0.1, fault_hold_s=0.5)
+    cmds = run(CrossingController(OraclePredictor(ds), cfg), w, nan_at=(t0, t0 + 0.3))
+    f = [c for c in cmds if c.state == "fault"]
+    assert f and t0 + 0.1 - 1 / 150 <= f[0].t_s <= t0 + 0.1 + 0.02 and f[0].reason.startswith("no valid estimate")
+    # the fault ends after fault_hold_s of clean samples (from the end of the dropout), and every crossing is
+    # entered
+    assert t0 + 0.3 + 0.5 - 0.02 <= f[-1].t_s <= t0 + 0.3 + 0.5 + 0.02
+    assert len(entries(cmds)) == N_TRIALS
 
 
 @pytest.mark.parametrize("bad", [None, "x", math.inf, -math.inf, math.nan, 1e300, [1, 2], object()])

@@ -84,3 +84,84 @@ def test_imu_source_reads_the_thigh_pitch_in_degrees_and_integrates_the_sound_an
     for i in range(20, 40):
         th, h, kn = src.read(i * dt)
     assert 30.0 < h < 50.0
+
+
+@pytest.mark.parametrize(("option", "value"), [("--knee-zero-rad", "nan"), ("--knee-zero-rad", "inf"),
+                                               ("--knee-zero-rad", "-inf"), ("--knee-zero-rad", "100"),
+                                               ("--gear-ratio", "-41.4"), ("--gear-ratio", "0"),
+                                               ("--gear-ratio", "nan"), ("--rate-hz", "0"), ("--rate-hz", "inf"),
+                                               ("--rate-hz", "-150"), ("--max-s", "nan"), ("--max-s", "-1")])
+def test_osl_replay_checks_every_actuator_argument_before_the_first_command(synthetic_recording, tmp_path, option,
+                                                                           value):
+    """`--knee-zero-rad nan` used to exit 0 with every one of 902 position commands NaN; a negative or zero gear
+    ratio passed unchecked. Checked before opensourceleg, the model or the recording are even looked at."""
+    rec, _ = synthetic_recording
+    log = tmp_path / "k.csv"
+    res = subprocess.run([sys.executable, "-m", "obstacle_phase.cli", "osl-replay", str(rec), "--offline",
+                          "--log", str(log), "--model", str(tmp_path / "missing.onnx"), f"{option}={value}"],
+                         capture_output=True, text=True, check=False, timeout=120)
+    lines = res.stderr.strip().splitlines()
+    assert res.returncode == 1 and len(lines) == 1, res.stderr
+    assert lines[0].startswith(f"error: osl-replay {option}: expected a finite number in") and value in lines[0]
+    assert not log.exists()
+
+
+def test_the_adapter_never_sends_a_position_that_is_not_finite_or_out_of_range():
+    from obstacle_phase.control.osl import checked_position_rad
+
+    assert checked_position_rad(0.1, 90.0, 0.0, 130.0) == pytest.approx(0.1 + np.pi / 2)
+    for knee in (float("nan"), float("inf"), -float("inf"), 131.0, -0.5):
+        assert checked_position_rad(0.0, knee, 0.0, 130.0) is None
+    assert checked_position_rad(float("nan"), 10.0, 0.0, 130.0) is None
+
+
+class _Recorder:
+    """An actuator with the opensourceleg interface used by run_osl, recording every position it is sent."""
+
+    def __init__(self):
+        self.sent = []
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def set_control_mode(self, mode):
+        pass
+
+    def set_position_gains(self, *gains):
+        pass
+
+    def set_output_position(self, rad):
+        self.sent.append(rad)
+
+    def update(self):
+        pass
+
+
+def test_run_osl_refuses_a_non_finite_command_that_got_through(tmp_path):
+    pytest.importorskip("opensourceleg")
+    from types import SimpleNamespace
+
+    from obstacle_phase.control import ControllerConfig
+    from obstacle_phase.control.controller import Command
+    from obstacle_phase.control.osl import run_osl
+
+    class BrokenController:  # a controller that breaks the contract: every other command NaN
+        config = ControllerConfig()
+
+        def __init__(self):
+            self.k = 0
+
+        def step(self, t, *a, **k):
+            self.k += 1
+            return Command(t, "stance", float("nan") if self.k % 2 else 5.0, 0.0, True)
+
+    source = SimpleNamespace(duration_s=0.1, read=lambda t: (0.0, 0.0, 5.0))
+    act = _Recorder()
+    res = run_osl(BrokenController(), source, act, 100.0, tmp_path / "k.csv")
+    assert res["refused"] == 6 and len(act.sent) == 5 and all(np.isfinite(act.sent))
+    with open(tmp_path / "k.csv", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    assert sum("position not sent" in r["reason"] for r in rows) == 6

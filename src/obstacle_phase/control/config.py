@@ -87,6 +87,9 @@ class ControllerConfig:
                                          "marks an obstacle step, mm. Level walking lifts the malleolus well "
                                          "under this; a crossing of a 150-300 mm obstacle lifts it 300-500 mm",
                                          gt=0.0, le=3000.0)
+    max_abs_ankle_mm: float = param(3000.0, doc="sound ankle heights beyond +-this are implausible and ignored, "
+                                    "mm (as a non-finite one: the lift tracking never sees them)", gt=0.0,
+                                    le=1e5)
     ankle_ground_tolerance_mm: float = param(15.0, doc="the sound ankle counts as on the ground within this of "
                                              "its ground level, mm", gt=0.0, le=3000.0)
     ankle_still_speed_mm_s: float = param(100.0, doc="the sound ankle has landed once its height moves slower "
@@ -144,10 +147,24 @@ class ControllerConfig:
     stance_knee_deg: float = param(5.0, doc="knee set point in stance, deg", **_KNEE)
     safe_knee_deg: float = param(5.0, doc="knee set point held on a fault, deg (extended: the leg can bear "
                                  "weight)", **_KNEE)
-    max_invalid_s: float = param(0.1, doc="a fault is raised when no valid estimate has come for this long, s",
-                                 gt=0.0, le=60.0)
-    fault_hold_s: float = param(0.5, doc="a fault is held at least this long before the controller returns to "
-                                "stance, s", ge=0.0, le=3600.0)
+    max_invalid_s: float = param(0.1, doc="outside a crossing, a fault is raised when no valid estimate has come "
+                                 "for this long (on the sample clock), s", gt=0.0, le=60.0)
+    fault_hold_s: float = param(0.5, doc="a fault ends by itself (back to stance and level walking) after this "
+                                "long of clean samples (the sample clock's time between consecutive accepted "
+                                "samples, summed), s", ge=0.0, le=3600.0)
+
+    # --- the safety contract (docs/control.md), enforced on every command whatever the state ---
+    knee_min_deg: float = param(0.0, doc="every knee command (stance, level walking, crossing and fault set points "
+                                "alike) is clamped to [knee_min_deg, knee_max_deg], deg", ge=-10.0, le=180.0)
+    knee_max_deg: float = param(130.0, doc="see knee_min_deg (the default data's crossings reach 128 deg)",
+                                ge=0.0, le=180.0)
+    max_knee_rate_deg_s: float = param(800.0, doc="the knee command moves no faster than this on the sample clock, "
+                                       "deg/s (the recorded knee of the default walk moves at up to 690 deg/s)",
+                                       gt=0.0, le=1e5)
+    max_crossing_dropout_s: float = param(0.3, doc="a crossing goes on through a dropout (rejected samples, or no "
+                                          "samples) up to this long, its set point held; a longer one ends the "
+                                          "crossing (a fault: the command ramps to safe_knee_deg), s", gt=0.0,
+                                          le=60.0)
 
     #: the progress estimator's config (both the crossing estimator and the level-walking baseline). The
     #: crossing runs ``phase.method=tracker`` by default: the paper's DTW estimator (``method="paper"``) does
@@ -160,3 +177,10 @@ class ControllerConfig:
         validate(self, s)
         check(self.trigger_ankle_rise_mm > self.ankle_ground_tolerance_mm, s, "trigger_ankle_rise_mm",
               "> ankle_ground_tolerance_mm", self.trigger_ankle_rise_mm)
+        check(self.trigger_ankle_rise_mm < self.max_abs_ankle_mm, s, "trigger_ankle_rise_mm", "< max_abs_ankle_mm",
+              self.trigger_ankle_rise_mm)
+        check(self.knee_max_deg > self.knee_min_deg, s, "knee_max_deg", "> knee_min_deg", self.knee_max_deg)
+        for name in ("stance_knee_deg", "safe_knee_deg"):
+            value = getattr(self, name)
+            check(self.knee_min_deg <= value <= self.knee_max_deg, s, name, "inside [knee_min_deg, knee_max_deg]",
+                  value)

@@ -24,10 +24,32 @@ States (:data:`STATES`)
     the predicted knee at the estimated progress. It ends like a level swing (``max_crossing_swing_s``), and
     the controller returns to stance and level walking, for any number of strides and crossings.
 ``fault``
-    the safe set point ``safe_knee_deg`` is held, and :attr:`Command.reason` says why: the predictor refused
-    its inputs (or raised), the crossing estimator was never built, or no valid estimate came for more than
-    ``max_invalid_s`` (non-finite or out-of-range samples, a stalled clock). After ``fault_hold_s`` and a valid
-    sample the controller returns to stance.
+    the safe set point ``safe_knee_deg`` is the target, and :attr:`Command.reason` says why: the predictor
+    refused its inputs (or raised), the crossing estimator was never built, no valid estimate came for more than
+    ``max_invalid_s`` outside a crossing, a dropout longer than ``max_crossing_dropout_s`` inside one, or the
+    clock restarted in a crossing. The fault ends by itself after ``fault_hold_s`` of clean samples: back to
+    stance, and the next crossing is entered as usual.
+
+The safety contract (``docs/control.md``), enforced in one place, the output stage :meth:`CrossingController._command`
+----------------------------------------------------------------------------------------------------------------------
+- The knee command :attr:`Command.knee_set_point_deg` is always finite, inside ``[knee_min_deg, knee_max_deg]``
+  (whatever the state: stance, level walking, crossing, fault; a non-finite target holds the last command),
+  and moves no faster than ``max_knee_rate_deg_s`` on the sample clock: every change of target, a fault
+  included, is a ramp. A step whose sample carries no usable time holds the command.
+- One sample gate and one clock (:class:`~obstacle_phase.phase.stream.SampleGate` on ``phase``'s fields),
+  shared with the progress methods: the controller checks each sample once and feeds the methods only the
+  samples it accepted (their own gates are set to accept every one of those). A bad timestamp (non-finite,
+  repeated, earlier, far ahead) is one rejected sample, never a new clock: the command is held and the FSM's
+  timers do not move. A clock that restarted (or jumped and went on) is found by the gate and starts a new
+  stream: the sample histories and the sound ankle's lift tracking of the old clock are dropped, level
+  walking starts again from stance, and a crossing in progress ends (a fault, ramping to the safe knee),
+  unless the jump was forward by at most ``max_crossing_dropout_s`` (samples lost: the crossing goes on).
+- Inside a crossing, a dropout (rejected samples, or a gap in the samples) holds the last good set point and
+  the crossing resumes when valid samples return; only a dropout longer than ``max_crossing_dropout_s``
+  ends it (a fault: the command ramps to ``safe_knee_deg``).
+- A fault ends by itself after ``fault_hold_s`` of clean samples, whatever the timestamps were, and the next
+  crossing is entered: no sample sequence locks the controller up (a stream with no usable time at all holds
+  the command until usable times return; the gate then needs ``phase.timing_confirm_samples`` of them).
 
 Trigger (``trigger``): ``"flag"`` (``crossing_flag=True`` on any step before the swing, as the paper assumes
 the crossing is known), ``"ankle"`` (the sound ankle rises more than ``trigger_ankle_rise_mm`` above its
@@ -48,6 +70,7 @@ predictor and builds and primes the estimator (``Command.entry_us`` reports that
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from typing import NamedTuple
@@ -56,6 +79,7 @@ import numpy as np
 
 from obstacle_phase.control.config import ControllerConfig, trigger_set
 from obstacle_phase.phase.baselines import PhasePortraitEstimator
+from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate
 
 STANCE, LEVEL_SWING, CROSSING, FAULT = "stance", "level_swing", "crossing", "fault"
 STATES = (STANCE, LEVEL_SWING, CROSSING, FAULT)
@@ -64,11 +88,12 @@ STATES = (STANCE, LEVEL_SWING, CROSSING, FAULT)
 class Command(NamedTuple):
     """One step's output. Angles in degrees, times in seconds."""
 
-    #: the sample's time
+    #: the controller's clock: the newest sample time the gate used (nan before the first), s
     t_s: float
     #: one of :data:`STATES`
     state: str
-    #: the knee position commanded, deg
+    #: the knee position commanded, deg: finite, in [knee_min_deg, knee_max_deg], rate-limited (the output
+    #: stage's; the state's own set point is its target)
     knee_set_point_deg: float
     #: progress of the current swing (0..1), 0 in stance and fault
     progress: float
@@ -169,41 +194,59 @@ class CrossingController:
         self.pre_length = int(predictor.shapes.pre_length)
         # what every step reads, as floats once (the config is read at construction: a changed config needs a
         # new controller)
-        self._max_abs_thigh = float(c.phase.max_abs_thigh_deg)
         self._stance_knee = float(c.stance_knee_deg)
         self._safe_knee = float(c.safe_knee_deg)
+        self._knee_min = float(c.knee_min_deg)
+        self._knee_max = float(c.knee_max_deg)
+        self._knee_rate = float(c.max_knee_rate_deg_s)
+        self._max_invalid = float(c.max_invalid_s)
+        self._max_dropout = float(c.max_crossing_dropout_s)
+        self._fault_hold = float(c.fault_hold_s)
+        self._max_abs_ankle = float(c.max_abs_ankle_mm)
+        # the one sample gate: the progress methods get only the samples it accepted, so their own gates (the
+        # same SampleGate) accept every one of them: no forward gap they would call a jump, no confirmation
+        self._gate = SampleGate.from_config(c.phase)
+        self._est_phase = dataclasses.replace(c.phase, max_forward_gap_s=1e6, timing_confirm_samples=1)
         self._level_knee = np.asarray(c.level_knee_deg, float)
         self._level = PhasePortraitEstimator(reference_thigh_deg=np.asarray(c.level_thigh_deg, float),
                                              reference_knee_deg=self._level_knee,
-                                             mean_swing_duration_s=c.level_swing_s, config=c.phase)
+                                             mean_swing_duration_s=c.level_swing_s, config=self._est_phase)
         # history long enough for a slow crossing's lead lift + the pre-angle window, at up to 1 kHz
         self._thigh = _Ring(4096)
         self._ankle = _Ring(4096)
         # compile (or load) the estimator's kernels now, not at the first crossing
         ref = np.concatenate([np.linspace(-10.0, 50.0, 60), np.linspace(50.0, 30.0, 40)])
-        _make_crossing_estimator(ref, ref, c.phase)
+        _make_crossing_estimator(ref, ref, self._est_phase)
         self.reset()
 
     # ------------------------------------------------------------------------------------------ state
     def reset(self) -> None:
         self.state = STANCE
+        self._gate.reset()
         self._level.reset()
         self._thigh.clear()
         self._ankle.clear()
         self._est = None
         self._swing_t0 = math.nan
         self._last_valid_t = math.nan
-        self._last_t = -math.inf
-        self._fault_t = math.nan
+        self._ok_t = math.nan  # time of the previous step's sample when it was accepted (nan: it was not)
+        self._clean_s = 0.0  # clean sample time since the fault began, s
         self._reason = ""
         self._set_point = self._stance_knee
+        self._out = min(max(self._stance_knee, self._knee_min), self._knee_max)  # the last command, deg
+        self._out_t = math.nan  # its time on the sample clock
         self._progress = 0.0
         self._crossing_index = -1
         self._swing_count = 0
         self._match = (-1, 0.0, (0.0, 1.0, 0.0))
         #: the last crossing's predicted (thigh_deg, knee_deg), set at its entry
         self.prediction = None
-        # sound ankle lift tracking
+        self._armed_was = ""
+        self._knee_meas = math.nan
+        self._forget_lifts()
+
+    def _forget_lifts(self) -> None:
+        """The sound ankle's lift tracking and any armed crossing start again (at reset, or on a new clock)."""
         self._ground = math.nan
         self._on_ground = True
         self._lift_t0 = math.nan
@@ -213,11 +256,9 @@ class CrossingController:
         self._flag_t = math.nan
         self._last_lift = None
         self._rise = math.nan
-        self._armed_was = ""
         self._window = None  # (lift_t0, land_t) of the last triggered, landed lift
         self._armed = ""
         self._armed_t = math.nan
-        self._knee_meas = math.nan
 
     @property
     def armed(self) -> bool:
@@ -231,29 +272,62 @@ class CrossingController:
         try:
             return self._step(t_s, thigh_deg, ankle_height_mm, crossing_flag, knee_deg)
         except Exception as exc:  # noqa: BLE001 - the loop must go on: any internal error is a fault
-            return self._enter_fault(_finite_or(t_s, self._last_t), f"internal error: {type(exc).__name__}: {exc}")
+            return self._enter_fault(self._gate.clock_t, f"internal error: {type(exc).__name__}: {exc}")
 
     def _step(self, t_s, thigh_deg, ankle_height_mm, crossing_flag, knee_deg) -> Command:
-        t = _finite_or(t_s, math.nan)
-        v = _finite_or(thigh_deg, math.nan)
+        gate = self._gate
+        clock0 = gate.clock_t
+        t, v, action, why = gate.check(t_s, thigh_deg)
         if knee_deg is not None:
             self._knee_meas = _finite_or(knee_deg, math.nan)
-        good_time = math.isfinite(t) and t > self._last_t
-        if good_time and math.isfinite(v) and abs(v) <= self._max_abs_thigh:
-            self._thigh.append(t, v)
-        if good_time:
-            self._last_t = t
-            self._track_ankle(t, _finite_or(ankle_height_mm, math.nan))
-            if crossing_flag and self._flag_trigger:
-                self._on_flag(t)
-            self._update_arming(t)
-        tt = t if math.isfinite(t) else self._last_t
+        prev_ok = self._ok_t
+        if action == REJECT:
+            self._ok_t = math.nan
+            now = gate.clock_t
+            if now > clock0:  # a good time with a bad thigh value: the clock runs on
+                self._on_time(now, ankle_height_mm, crossing_flag)
+            return self._rejected(now, why)
+        self._ok_t = t
+        if action == NEW_STREAM:
+            return self._new_stream(t, v, ankle_height_mm, crossing_flag, why)
+        self._thigh.append(t, v)
+        self._on_time(t, ankle_height_mm, crossing_flag)
+        state = self.state
+        if state == FAULT:
+            return self._fault_step(t, t - prev_ok)
+        if state == CROSSING:
+            return self._crossing_step(t, v)
+        return self._level_step(t, v)
 
-        if self.state == FAULT:
-            return self._fault_step(tt, t_s, thigh_deg)
-        if self.state == CROSSING:
-            return self._crossing_step(tt, t_s, thigh_deg)
-        return self._level_step(tt, t_s, thigh_deg)
+    def _on_time(self, t: float, ankle_height_mm, crossing_flag) -> None:
+        self._track_ankle(t, _finite_or(ankle_height_mm, math.nan))
+        if crossing_flag and self._flag_trigger:
+            self._on_flag(t)
+        self._update_arming(t)
+
+    def _new_stream(self, t: float, v: float, ankle_height_mm, crossing_flag, why: str) -> Command:
+        """The gate found a clock that restarted or jumped: this sample starts a new stream."""
+        jump = self._gate.jump_s
+        self._out_t = t  # the jump is no elapsed time: the command does not move on this step
+        if jump < 0.0:  # times of the old clock mean nothing on the new one
+            self._thigh.clear()
+            self._ankle.clear()
+            self._forget_lifts()
+            self._last_valid_t = math.nan
+        self._thigh.append(t, v)
+        self._on_time(t, ankle_height_mm, crossing_flag)
+        state = self.state
+        if state == FAULT:  # clean time counts from here
+            return self._command(t, False, reason=self._reason)
+        if state == CROSSING:
+            if 0.0 < jump <= self._max_dropout:  # samples were lost for a while: the crossing goes on
+                return self._crossing_step(t, v)
+            return self._enter_fault(t, f"{why} in the crossing: crossing ended")
+        self._level.reset()
+        self.state = STANCE
+        self._set_point = self._stance_knee
+        self._progress = 0.0
+        return self._level_step(t, v)
 
     # ------------------------------------------------------------------------------ sound ankle lifts
     def _track_ankle(self, t: float, h: float) -> None:
@@ -262,7 +336,7 @@ class CrossingController:
         the landing is where it became still, the new ground level the height there (a ZUPT-levelled IMU
         height may settle a few cm off the level it left)."""
         c = self.config
-        if not math.isfinite(h):
+        if not abs(h) <= self._max_abs_ankle:  # non-finite or implausible: not seen
             return
         self._ankle.append(t, h)
         if not math.isfinite(self._ground):
@@ -333,13 +407,12 @@ class CrossingController:
             self._flag_pending = False
 
     # ------------------------------------------------------------------------------------ level walking
-    def _level_step(self, t: float, t_s, thigh_deg) -> Command:
+    def _level_step(self, t: float, v: float) -> Command:
         c = self.config
-        e = self._level.update(t_s, thigh_deg)
+        e = self._level.update(t, v)
         if not e.valid:
-            return self._invalid(t, e.reason)
+            return self._rejected(t, e.reason)
         self._last_valid_t = t
-        v = float(thigh_deg)
         if self.state == STANCE:
             self._set_point = self._stance_knee
             self._progress = 0.0
@@ -435,7 +508,7 @@ class CrossingController:
             return self._enter_fault(t, f"predictor refused its inputs: {' '.join(str(exc).split())}",
                                      entry_us=(time.perf_counter_ns() - t_start) / 1e3)
         try:
-            est = _make_crossing_estimator(thigh_ref, knee_ref, c.phase)
+            est = _make_crossing_estimator(thigh_ref, knee_ref, self._est_phase)
         except Exception as exc:  # noqa: BLE001 - a reference the estimator will not take
             return self._enter_fault(t, f"crossing estimator not built: {' '.join(str(exc).split())}",
                                      entry_us=(time.perf_counter_ns() - t_start) / 1e3)
@@ -458,10 +531,10 @@ class CrossingController:
             return self._enter_fault(t, "no thigh samples to start the crossing estimator", entry_us=entry_us)
         return self._crossing_result(t, e, entered=True, entry_us=entry_us)
 
-    def _crossing_step(self, t: float, t_s, thigh_deg) -> Command:
-        e = self._est.update(t_s, thigh_deg)
+    def _crossing_step(self, t: float, v: float) -> Command:
+        e = self._est.update(t, v)
         if not e.valid:
-            return self._invalid(t, e.reason)
+            return self._rejected(t, e.reason)
         return self._crossing_result(t, e)
 
     def _crossing_result(self, t: float, e, entered: bool = False, entry_us: float = 0.0) -> Command:
@@ -481,52 +554,84 @@ class CrossingController:
         return cmd
 
     # -------------------------------------------------------------------------------------------- faults
-    def _invalid(self, t: float, reason: str) -> Command:
-        """A rejected sample: hold the set point; a fault once no valid estimate came for max_invalid_s."""
+    def _rejected(self, now: float, reason: str) -> Command:
+        """A rejected sample: hold the set point. Outside a crossing a fault once no valid estimate came for
+        max_invalid_s; inside one, once the dropout is longer than max_crossing_dropout_s (both on the clock)."""
+        state = self.state
+        if state == FAULT:
+            return self._command(now, False, reason=self._reason)
         last = self._last_valid_t
-        if math.isfinite(last) and math.isfinite(t) and t - last > self.config.max_invalid_s:
-            return self._enter_fault(t, f"no valid estimate for {t - last:.3f} s (> max_invalid_s "
-                                        f"{self.config.max_invalid_s:g} s): {reason}")
-        if not math.isfinite(last):
-            self._last_valid_t = t if math.isfinite(t) else last
-        return self._command(t, False, reason=reason)
+        if state == CROSSING:
+            if now - last > self._max_dropout:
+                return self._enter_fault(now, f"dropout of {now - last:.3f} s in the crossing (> "
+                                              f"max_crossing_dropout_s {self._max_dropout:g} s): {reason}")
+        elif now - last > self._max_invalid:
+            return self._enter_fault(now, f"no valid estimate for {now - last:.3f} s (> max_invalid_s "
+                                          f"{self._max_invalid:g} s): {reason}")
+        if math.isnan(last) and math.isfinite(now):
+            self._last_valid_t = now
+        return self._command(now, False, reason=reason)
 
     def _enter_fault(self, t: float, reason: str, entry_us: float = 0.0) -> Command:
         self.state = FAULT
-        self._fault_t = t
+        self._clean_s = 0.0
         self._reason = reason
         self._est = None
         self._progress = 0.0
         self._set_point = self._safe_knee
         return self._command(t, False, reason=reason, entry_us=entry_us)
 
-    def _fault_step(self, t: float, t_s, thigh_deg) -> Command:
-        c = self.config
-        tv = _finite_or(t_s, math.nan)
-        vv = _finite_or(thigh_deg, math.nan)
-        ok = math.isfinite(tv) and math.isfinite(vv) and abs(vv) <= c.phase.max_abs_thigh_deg
-        if ok and math.isfinite(self._fault_t) and tv - self._fault_t >= c.fault_hold_s:
+    def _fault_step(self, t: float, dt_clean: float) -> Command:
+        """An accepted sample in a fault: ``dt_clean`` (time since the previous step's sample when that was
+        accepted too, else nan) adds to the clean time; after fault_hold_s of it, back to stance."""
+        if dt_clean > 0.0:
+            self._clean_s += dt_clean
+        if self._clean_s >= self._fault_hold:
             self.state = STANCE
             self._level.reset()
             self._reason = ""
-            self._last_valid_t = tv
+            self._last_valid_t = t
             self._set_point = self._stance_knee
             return self._command(t, True)
-        if not math.isfinite(self._fault_t) and math.isfinite(tv):
-            self._fault_t = tv
         return self._command(t, False, reason=self._reason)
 
     # ------------------------------------------------------------------------------------------- output
     def _command(self, t: float, valid: bool, reason: str = "", entered: bool = False,
                  entry_us: float = 0.0) -> Command:
-        # every value is already of its field's type (floats from _finite_or and float(); bools): the tuple is
+        """The output stage, the one place the safety contract's command rules are enforced: the state's set
+        point is the target; a non-finite target holds the last command; the target is clamped to [knee_min_deg,
+        knee_max_deg]; the command moves towards it by at most max_knee_rate_deg_s times the clock's time since
+        the last command (nothing when the clock did not move)."""
+        out = self._out
+        target = self._set_point
+        if not math.isfinite(target):
+            target = out
+        elif target < self._knee_min:
+            target = self._knee_min
+        elif target > self._knee_max:
+            target = self._knee_max
+        dt = t - self._out_t
+        if dt > 0.0:
+            step = self._knee_rate * dt
+            if target > out + step:
+                out += step
+            elif target < out - step:
+                out -= step
+            else:
+                out = target
+            self._out = out
+            self._out_t = t
+        elif math.isnan(self._out_t) and math.isfinite(t):  # the first time on the clock
+            self._out_t = t
+        # every value is already of its field's type (floats from the gate and float(); bools): the tuple is
         # built directly, without the keyword binding of Command(...), which was a fifth of a stance step's own
-        # time (measured: docs/notes/control_measurements.md)
+        # time (measured: docs/control_measurements.md)
         m = self._match if entered or self.state == CROSSING else _NO_MATCH
         armed = self._armed
-        return _new_command(Command, (t, self.state, self._set_point, self._progress, valid, reason, armed != "",
-                                      armed or (self._armed_was if entered else ""), self._crossing_index,
-                                      self._swing_count, m[0], m[1], m[2], entered, entry_us, self._rise))
+        return _new_command(Command, (t if t > -math.inf else math.nan, self.state, out, self._progress, valid,
+                                      reason, armed != "", armed or (self._armed_was if entered else ""),
+                                      self._crossing_index, self._swing_count, m[0], m[1], m[2], entered,
+                                      entry_us, self._rise))
 
 
 def _finite_or(x, default: float) -> float:

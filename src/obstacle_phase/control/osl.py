@@ -47,6 +47,44 @@ from obstacle_phase.errors import ConfigError, DataError
 LOG_COLUMNS = ("t_s", "state", "knee_set_point_deg", "progress", "valid", "reason", "crossing_index", "step_us")
 
 
+#: actuator arguments: (name on the command line, lowest, highest, lowest excluded) of each checked number
+_ACTUATOR_LIMITS = {
+    "rate_hz": ("--rate-hz", 0.0, 1000.0, True),  # the controller's histories hold 4 s at up to 1 kHz
+    "gear_ratio": ("--gear-ratio", 0.0, 1000.0, True),  # a reduction: positive (a sign flip would invert the knee)
+    "knee_zero_rad": ("--knee-zero-rad", -2.0 * math.pi, 2.0 * math.pi, False),  # within one output turn
+    "max_s": ("--max-s", 0.0, math.inf, True),
+}
+
+
+def check_actuator_arguments(**values) -> None:
+    """Every argument that reaches the actuator, checked before the first command: a finite number inside its
+    range (:data:`_ACTUATOR_LIMITS`; ``max_s=None`` is "the whole recording"), else a one-line
+    :class:`ConfigError` naming the option."""
+    for name, value in values.items():
+        flag, lo, hi, open_lo = _ACTUATOR_LIMITS[name]
+        if name == "max_s" and value is None:
+            continue
+        try:
+            x = float(value)
+        except (TypeError, ValueError):
+            x = math.nan
+        ok = math.isfinite(x) and (x > lo if open_lo else x >= lo) and x <= hi
+        if not ok:
+            rng = f"{'(' if open_lo else '['}{lo:g}, {hi:g}]"
+            raise ConfigError(f"osl-replay {flag}: expected a finite number in {rng}, got {value!r}")
+
+
+def checked_position_rad(knee_zero_rad: float, knee_deg: float, knee_min_deg: float, knee_max_deg: float):
+    """The actuator's output position for a knee command, rad, or None when it must not be sent: a command
+    that is not finite or outside [knee_min_deg, knee_max_deg] (the controller never gives one; this is the last
+    guard before the hardware)."""
+    k = float(knee_deg)
+    if not (math.isfinite(k) and knee_min_deg <= k <= knee_max_deg):
+        return None
+    pos = float(knee_zero_rad) + math.radians(k)
+    return pos if math.isfinite(pos) else None
+
+
 def require_opensourceleg():
     """The opensourceleg package, or a one-line :class:`ConfigError` saying how to install it."""
     try:
@@ -167,19 +205,20 @@ def run_osl(controller: CrossingController, source, actuator, rate_hz: float, lo
     Every tick: ``read`` the source at the loop's time, ``controller.step``, ``actuator.set_output_position``
     (``knee_zero_rad + radians(set point)``), ``actuator.update()``, one log row.
     """
+    check_actuator_arguments(rate_hz=rate_hz, knee_zero_rad=knee_zero_rad, max_s=max_s)
     require_opensourceleg()
     from opensourceleg.actuators.base import CONTROL_MODES
     from opensourceleg.utilities import SoftRealtimeLoop
 
-    if not rate_hz > 0:
-        raise ConfigError(f"osl.rate_hz: expected > 0, got {rate_hz!r}")
     dt = 1.0 / float(rate_hz)
+    knee_zero_rad = float(knee_zero_rad)
+    kmin, kmax = float(controller.config.knee_min_deg), float(controller.config.knee_max_deg)
     end_s = source.duration_s if max_s is None else min(source.duration_s, float(max_s))
     n_ticks = math.floor(end_s / dt) + 1
     log_path = Path(log_path)
     log_path.parent.mkdir(parents=True, exist_ok=True)
     tmp = log_path.with_name(f".{log_path.name}.tmp")
-    state = {"i": 0, "crossings": 0, "faults": set(), "step_us": []}
+    state = {"i": 0, "crossings": 0, "faults": set(), "step_us": [], "refused": 0}
     loop = SoftRealtimeLoop(dt=dt, report=report)
     with open(tmp, "w", newline="", encoding="utf-8") as fh, actuator:
         writer = csv.writer(fh)
@@ -196,10 +235,16 @@ def run_osl(controller: CrossingController, source, actuator, rate_hz: float, lo
             t0 = time.perf_counter_ns()
             cmd = controller.step(t, thigh, ankle, knee_deg=knee)
             us = (time.perf_counter_ns() - t0) / 1e3
-            actuator.set_output_position(knee_zero_rad + math.radians(cmd.knee_set_point_deg))
+            pos = checked_position_rad(knee_zero_rad, cmd.knee_set_point_deg, kmin, kmax)
+            reason = cmd.reason
+            if pos is None:  # never sent: the actuator holds its last position
+                state["refused"] += 1
+                reason = f"position not sent (knee command {cmd.knee_set_point_deg!r} deg); {reason}"
+            else:
+                actuator.set_output_position(pos)
             actuator.update()
             writer.writerow((f"{t:.6f}", cmd.state, f"{cmd.knee_set_point_deg:.4f}", f"{cmd.progress:.4f}",
-                             int(cmd.valid), cmd.reason, cmd.crossing_index, f"{us:.1f}"))
+                             int(cmd.valid), reason, cmd.crossing_index, f"{us:.1f}"))
             state["crossings"] += int(cmd.entered)
             if cmd.state == "fault":
                 state["faults"].add(cmd.reason)
@@ -211,6 +256,7 @@ def run_osl(controller: CrossingController, source, actuator, rate_hz: float, lo
     tmp.replace(log_path)
     su = np.asarray(state["step_us"]) if state["step_us"] else np.zeros(1)
     return {"ticks": state["i"], "rate_hz": float(rate_hz), "crossings": state["crossings"],
+            "refused": state["refused"],
             "faults": sorted(state["faults"]), "log": str(log_path), "step_p50_us": float(np.percentile(su, 50)),
             "step_p99_us": float(np.percentile(su, 99)), "loop_time_s": float(loop.time_since_start)
             if hasattr(loop, "time_since_start") else math.nan}
@@ -219,7 +265,9 @@ def run_osl(controller: CrossingController, source, actuator, rate_hz: float, lo
 def osl_replay(recording: Path | str, predictor, log_path: Path | str, offline: bool = True, rate_hz: float = 150.0,
                config: ControllerConfig | None = None, port: str = "/dev/ttyACM0", gear_ratio: float = 41.4,
                knee_zero_rad: float = 0.0, max_s: float | None = None) -> dict:
-    """``osl-replay``: the recording through the controller in the OSL loop (see module)."""
+    """``osl-replay``: the recording through the controller in the OSL loop (see module). Every argument that
+    reaches the actuator is checked first (:func:`check_actuator_arguments`)."""
+    check_actuator_arguments(rate_hz=rate_hz, gear_ratio=gear_ratio, knee_zero_rad=knee_zero_rad, max_s=max_s)
     require_opensourceleg()
     from opensourceleg.logging import LOGGER
 
