@@ -11,8 +11,8 @@ paper's DTW feature match) or ``"tracker"`` (:class:`obstacle_phase.phase.tracke
 """
 
 from obstacle_phase.phase.config import PhaseConfig
-from obstacle_phase.phase.estimator import Estimate, PhaseEstimator
-from obstacle_phase.phase.method import PhaseMethod
+from obstacle_phase.phase.estimator import PhaseEstimator
+from obstacle_phase.phase.method import Estimate, PhaseMethod
 from obstacle_phase.phase.stream import run_stream
 
 

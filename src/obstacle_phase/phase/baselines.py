@@ -31,63 +31,45 @@ import math
 import numpy as np
 
 from obstacle_phase.phase.config import PhaseConfig
-from obstacle_phase.phase.estimator import Estimate, _as_reference, check_reference_range
+from obstacle_phase.phase.method import Estimate, GatedMethod, checked_reference
 from obstacle_phase.phase.onset import ONSET, OnsetDetector
-from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate
 
 __all__ = ["PhasePortraitEstimator", "PiecewiseLinearEstimator", "TimeBasedEstimator"]
 
 
-class _Baseline:
+class _Baseline(GatedMethod):
     """Sample hygiene, onset, monotone progress and knee command shared by the baselines."""
 
     name = "baseline"
 
     def __init__(self, reference_knee_deg, config: PhaseConfig | None):
         self.config = config or PhaseConfig()
-        self.reference_knee_deg = check_reference_range(_as_reference(reference_knee_deg, "reference_knee_deg", 2),
-                                                        "reference_knee_deg", self.config)
+        self.reference_knee_deg = checked_reference(reference_knee_deg, "reference_knee_deg", 2, self.config)
         c = self.config
         self._onset = OnsetDetector.from_config(c)
-        self._gate = SampleGate.from_config(c)
+        self._init_gate(c)
         self.reset()
 
     def reset(self) -> None:
         self._onset.reset()
-        self._gate.reset()
-        self._in_swing = False
+        self._reset_stream()
         self._t0 = 0.0
         self._v0 = 0.0
-        self._last_t = -math.inf
         self._progress = 0.0
-        self._swing_index = -1
-        self._last = Estimate(0.0, float(self.reference_knee_deg[0]), True, -1, (0.0, 1.0, 0.0), "none")
         self._reset_swing()
 
     def _reset_swing(self) -> None:  # per-swing state of a subclass
         pass
 
-    @property
-    def last(self) -> Estimate:
-        return self._last
+    # ----------------------------------------------------------------- update (GatedMethod.update)
+    def _on_gap(self) -> None:
+        self._in_swing = False  # a gap this long cannot be inside one swing (as the estimator)
+        self._onset.rearm()
 
-    def update(self, t_s, thigh_deg) -> Estimate:
-        t, v, action, problem = self._gate.check(t_s, thigh_deg)
-        if action == REJECT:
-            return self._reject(problem)
-        if action == NEW_STREAM:  # the clock restarted or jumped (stream.SampleGate): as after reset()
-            self.reset()
-            self._gate.check(t, v)
-        if t - self._last_t > self.config.max_gap_s and self._last_t > -math.inf:
-            self._in_swing = False  # a gap this long cannot be inside one swing (as the estimator)
-            self._onset.rearm()
-        self._last_t = t
+    def _advance(self, t: float, v: float, prev_t: float) -> Estimate:
         if not self._in_swing:
             if self._onset.step(t, v) != ONSET:
-                est = Estimate(0.0, float(self.reference_knee_deg[0]), True, -1, (0.0, 1.0, 0.0), "none",
-                               swing_index=self._swing_index)
-                self._last = est
-                return est
+                return self._idle()
             self._in_swing = True
             self._swing_index += 1
             self._t0, self._v0 = self._onset.min_t, self._onset.min_v
@@ -102,13 +84,8 @@ class _Baseline:
             p = max(p, self._progress)
         self._progress = p
         mk = self.reference_knee_deg.size
-        est = Estimate(p, float(self.reference_knee_deg[round(p * (mk - 1))]), True, -1, (0.0, 1.0, 0.0),
-                       "none", "", True, self._swing_index)
-        self._last = est
-        return est
-
-    def _reject(self, reason: str) -> Estimate:
-        return self._last._replace(valid=False, reason=reason)
+        return Estimate(p, float(self.reference_knee_deg[round(p * (mk - 1))]), True, -1, (0.0, 1.0, 0.0),
+                        "none", "", True, self._swing_index)
 
     def _start(self, t0: float, v0: float) -> None:
         pass
@@ -154,8 +131,7 @@ class PiecewiseLinearEstimator(_Baseline):
 
     def __init__(self, *, reference_thigh_deg, reference_knee_deg, config: PhaseConfig | None = None,
                  peak_drop_deg: float = 0.5):
-        rs = check_reference_range(_as_reference(reference_thigh_deg, "reference_thigh_deg", 8),
-                                   "reference_thigh_deg", config or PhaseConfig())
+        rs = checked_reference(reference_thigh_deg, "reference_thigh_deg", 8, config or PhaseConfig())
         i_peak = int(np.argmax(rs))
         self.peak_progress = i_peak / (rs.size - 1)
         self.rise_deg = float(rs[i_peak] - rs[0])
@@ -196,8 +172,7 @@ class PhasePortraitEstimator(_Baseline):
 
     def __init__(self, *, reference_thigh_deg, reference_knee_deg, mean_swing_duration_s: float,
                  config: PhaseConfig | None = None):
-        rs = check_reference_range(_as_reference(reference_thigh_deg, "reference_thigh_deg", 8),
-                                   "reference_thigh_deg", config or PhaseConfig())
+        rs = checked_reference(reference_thigh_deg, "reference_thigh_deg", 8, config or PhaseConfig())
         d = float(mean_swing_duration_s)
         if not (math.isfinite(d) and d > 0):
             raise ValueError(f"mean_swing_duration_s: expected a finite duration > 0 s, got {mean_swing_duration_s!r}")

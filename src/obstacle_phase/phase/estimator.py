@@ -78,13 +78,10 @@ Where this departs from the paper or METHOD (METHOD is followed where the two di
 from __future__ import annotations
 
 import math
-import types
-from typing import NamedTuple
 
 import numba as nb
 import numpy as np
 
-from obstacle_phase.errors import DataError
 from obstacle_phase.phase.config import PhaseConfig
 from obstacle_phase.phase.dtw import (
     COL_PAD,
@@ -107,6 +104,7 @@ from obstacle_phase.phase.extension import (
     write_lin_extension,
     write_sin_extension,
 )
+from obstacle_phase.phase.method import Estimate, GatedMethod, checked_reference
 from obstacle_phase.phase.onset import NEW_MIN, ONSET, OnsetDetector
 from obstacle_phase.phase.search import (
     OUT_LEN,
@@ -116,42 +114,10 @@ from obstacle_phase.phase.search import (
     heuristic_search,
     pack_spec,
 )
-from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate, SwingBuffer
+from obstacle_phase.phase.stream import SwingBuffer
 
 _NORM_CODES = {"path": NORM_PATH, "sum": NORM_SUM, "none": NORM_NONE}
 _COST_CODES = {"abs": COST_ABS, "squared": COST_SQUARED, "segment": COST_SEGMENT}
-
-
-class Estimate(NamedTuple):
-    """One update's result. Angles in degrees, progress as a share of the crossing swing (0..1)."""
-
-    #: gait progress in the current crossing swing, 0 before onset
-    progress: float
-    #: predicted knee at the progress index, degrees
-    knee_command_deg: float
-    #: False for a rejected sample; every other field then holds the last good estimate
-    valid: bool
-    #: best match end, 0-based index into RS' (extension included); -1 before the first match
-    match_end: int
-    #: (t_y deg, s_y, s_x) of the best match
-    params: tuple
-    #: "short" (Case 1), "long" (Case 2) or "none" before onset
-    extension: str
-    #: why the sample was rejected ("" when valid)
-    reason: str = ""
-    #: the swing has started (onset detected) at or before this sample
-    onset: bool = False
-    #: index of the swing since reset (increments at each onset, restarts included); -1 before the first
-    swing_index: int = -1
-    #: normalised DTW cost of the best match (mean absolute difference per path cell, degrees)
-    cost: float = 0.0
-    #: DTW evaluations spent on this update
-    evaluations: int = 0
-
-    @property
-    def in_swing(self) -> bool:
-        """Alias of :attr:`onset`: the estimate belongs to a detected swing."""
-        return self.onset
 
 
 @nb.njit(cache=True, nogil=True)
@@ -188,7 +154,7 @@ def prepare_cs(t_buf, v_buf, k, n, l1, case, amplitude, decay_k, num_cycles, dec
 
 
 # ----------------------------------------------------------------------------- the compiled update
-# An in-swing update is one call of :func:`swing_core` (a Python-to-numba call costs ~0.1 us per array argument,
+# An in-swing update is one call of :func:`_swing_core` (a Python-to-numba call costs ~0.1 us per array argument,
 # and the update's Python about as much as 3-4 DTW passes: docs/notes/estimator.md). Its constants, its per-swing
 # state and every buffer live in one float64 array (the *arena*), carved into views by the offsets below;
 # only the kernel's int64 path lengths are a second array.
@@ -202,22 +168,24 @@ def prepare_cs(t_buf, v_buf, k, n, l1, case, amplitude, decay_k, num_cycles, dec
  # the swing's state (reset by PhaseEstimator._start_swing_state)
  _UPDATES, _CONSECUTIVE, _CASE, _PREV_SY, _PREV_NM, _PREV_DTY, _PREV_COST, _PREV_END, _PREV_ELAPSED, _ALIGN_N,
  _ALIGN_V, _CS_START, _PROGRESS, _K, _HEADER) = range(62)
-#: what swing_core's result vector holds (what an Estimate needs)
+#: what _swing_core's result vector holds (what an Estimate needs)
 _RESULT_FIELDS = ("progress", "knee_command_deg", "match_end", "t_y", "s_y", "s_x", "case", "cost", "evaluations")
 _new_tuple = tuple.__new__
-#: swing_core's return codes
+#: _swing_core's return codes
 _OK, _RESTART, _NO_MATCH = 0, 1, 2
-#: swing_core's modes: a new in-swing sample (false-onset check, append, match), or match only (the onset's sample,
+#: _swing_core's modes: a new in-swing sample (false-onset check, append, match), or match only (the onset's sample,
 #: already in the buffer)
 _SAMPLE, _MATCH_ONLY = 0, 1
 
 
-@nb.njit(cache=True, nogil=True)
-def swing_core(a, plen, t, v, drop, mode):
+@nb.njit(cache=True, nogil=True, inline="always")
+def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
     """One in-swing update (``mode`` _SAMPLE: the false-onset check, the sample appended to the swing buffer, the
-    match) or the match alone (_MATCH_ONLY) on the arena ``a``; returns _OK (the result vector filled),
-    _RESTART (a false onset: nothing changed) or _NO_MATCH. ``drop``: how far (deg) the recent samples' mean may
-    fall below the swing's start before the onset counts as false."""
+    match) or the match alone (_MATCH_ONLY) on the arena ``a``, searching with ``heuristic`` (the signature of
+    :func:`~obstacle_phase.phase.search.heuristic_search`) or, when the config says grid, ``grid``
+    (:func:`~obstacle_phase.phase.search.grid_search`'s); returns _OK (the result vector filled), _RESTART (a
+    false onset: nothing changed) or _NO_MATCH. ``drop``: how far (deg) the recent samples' mean may fall below
+    the swing's start before the onset counts as false."""
     m = int(a[_M])
     l1 = int(a[_L1])
     n = int(a[_N])
@@ -334,7 +302,7 @@ def swing_core(a, plen, t, v, drop, mode):
     o = int(a[_O_SPEC])
     spec = a[o:o + int(a[_N_SPEC])]
     if a[_GRID] != 0.0:
-        grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, rows, plen1, seg, res, scratch, out)
+        grid(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, rows, plen1, seg, res, scratch, out)
     else:
         short_first = int(a[_SHORT_FIRST])
         first_updates = updates < short_first
@@ -348,12 +316,12 @@ def swing_core(a, plen, t, v, drop, mode):
             sy_step, sy_min_step = a[_SY_STEP_FIRST], a[_SY_MIN_FIRST]
         else:
             sy_step, sy_min_step = a[_SY_STEP_TRACK], a[_SY_MIN_TRACK]
-        heuristic_search(cs, rs, l1, m, cs_start, rs_start, a[_PREV_SY], nm0, a[_PREV_DTY], coarse,
-                         0 if first_updates else scan_points,
-                         # after a poor match the whole s_y scan runs (a drifted s_y is rescued at once)
-                         scan_points if rescan else scan_per_update,
-                         updates * scan_per_update, sy_step, sy_min_step, end_lo, end_hi, spec, rows, plen1, seg,
-                         res, srows, splen, sseg, slanep, sres, scratch, out)
+        heuristic(cs, rs, l1, m, cs_start, rs_start, a[_PREV_SY], nm0, a[_PREV_DTY], coarse,
+                  0 if first_updates else scan_points,
+                  # after a poor match the whole s_y scan runs (a drifted s_y is rescued at once)
+                  scan_points if rescan else scan_per_update,
+                  updates * scan_per_update, sy_step, sy_min_step, end_lo, end_hi, spec, rows, plen1, seg,
+                  res, srows, splen, sseg, slanep, sres, scratch, out)
     a[_UPDATES] = updates + 1
     cost = out[0]
     end = int(out[1])
@@ -390,38 +358,25 @@ def swing_core(a, plen, t, v, drop, mode):
     return _OK
 
 
-def _core_with(heuristic, grid):
-    """:func:`swing_core` itself, or (when a search function was replaced: the benchmark's tslearn twins, the
-    tests' spies) its Python source run with those search functions."""
+@nb.njit(cache=True, nogil=True)
+def _swing_core(a, plen, t, v, drop, mode):
+    """:func:`_swing_update` with the compiled searches (the estimator's own core)."""
+    return _swing_update(a, plen, t, v, drop, mode, heuristic_search, grid_search)
+
+
+def make_core(heuristic, grid):
+    """The in-swing update with these search functions (same signatures as
+    :func:`~obstacle_phase.phase.search.heuristic_search` and :func:`~obstacle_phase.phase.search.grid_search`):
+    the compiled :func:`_swing_core` for the compiled searches, else :func:`_swing_update`'s Python run with them
+    (the benchmark's tslearn twins, the tests' spies)."""
     if heuristic is heuristic_search and grid is grid_search:
-        return swing_core
-    f = swing_core.py_func
-    env = dict(f.__globals__)
-    env["heuristic_search"] = heuristic
-    env["grid_search"] = grid
-    return types.FunctionType(f.__code__, env, f.__name__, f.__defaults__, f.__closure__)
+        return _swing_core
+    body = _swing_update.py_func
 
+    def core(a, plen, t, v, drop, mode):
+        return body(a, plen, t, v, drop, mode, heuristic, grid)
 
-def _as_reference(values, name: str, min_len: int) -> np.ndarray:
-    try:
-        arr = np.asarray(values, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a 1-D array of numbers, got {type(values).__name__}") from None
-    if arr.ndim != 1 or arr.size < min_len or not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: expected a finite 1-D array of at least {min_len} values, "
-                         f"got shape {arr.shape} with {int(np.sum(~np.isfinite(arr)))} non-finite values")
-    return np.ascontiguousarray(arr)
-
-
-def check_reference_range(arr: np.ndarray, name: str, config: PhaseConfig) -> np.ndarray:
-    """``arr`` if its values lie in the config's physical range of its joint (``reference_thigh_min_deg`` ...);
-    :class:`~obstacle_phase.errors.DataError` (one line) otherwise: a reference of 1e29 deg is not a gait."""
-    joint = "knee" if "knee" in name else "thigh"
-    lo, hi = getattr(config, f"reference_{joint}_min_deg"), getattr(config, f"reference_{joint}_max_deg")
-    if arr.size and (arr.min() < lo or arr.max() > hi):
-        raise DataError(f"{name}: expected degrees in [{lo:g}, {hi:g}] (phase.reference_{joint}_min_deg/max_deg), "
-                        f"got values from {float(arr.min()):.6g} to {float(arr.max()):.6g}")
-    return arr
+    return core
 
 
 _warmed = False
@@ -444,7 +399,7 @@ def _warm_up() -> None:
     _warmed = True
 
 
-class PhaseEstimator:
+class PhaseEstimator(GatedMethod):
     """Streaming gait-progress estimator of the crossing swing (paper II-C, METHOD section 6).
 
     Parameters
@@ -464,11 +419,8 @@ class PhaseEstimator:
 
     def _init(self, reference_thigh_deg, reference_knee_deg, config: PhaseConfig) -> None:
         self.config = config
-        rs = check_reference_range(_as_reference(reference_thigh_deg, "reference_thigh_deg", 8),
-                                   "reference_thigh_deg", config)
-        self.reference_thigh_deg = rs
-        self.reference_knee_deg = check_reference_range(_as_reference(reference_knee_deg, "reference_knee_deg", 2),
-                                                        "reference_knee_deg", config)
+        rs = self.reference_thigh_deg = checked_reference(reference_thigh_deg, "reference_thigh_deg", 8, config)
+        self.reference_knee_deg = checked_reference(reference_knee_deg, "reference_knee_deg", 2, config)
         c = config
         self._m = m = rs.size
         self._l1 = l1 = int(c.l1)
@@ -487,7 +439,7 @@ class PhaseEstimator:
             float(c.sy_grid_step), float(c.sx_grid_step_samples), int(c.ty_grid_points),
             Band(float(c.band_min_samples), float(c.band_fraction), float(c.warp_penalty_deg), self._cost_mode,
                  self._norm)))
-        # the arena (see swing_core): the constants, the swing's state, then every buffer, allocated once per
+        # the arena (see _swing_core): the constants, the swing's state, then every buffer, allocated once per
         # estimator (never per update)
         sizes = [("t", cap), ("v", cap), ("cs", l1 + n), ("rs", 2 * cols), ("rows", 8 * cols), ("seg", 8 * cols),
                  ("res", 16), ("scratch", SCRATCH_ROWS * LANES), ("out", OUT_LEN), ("spec", spec.size), ("knee", mk),
@@ -546,12 +498,11 @@ class PhaseEstimator:
         a[_MONOTONE], a[_LONG_THRESHOLD] = bool(c.monotone), float(c.long_progress_threshold)
         a[_RESTART_MAX_PROGRESS], a[_N_SPEC] = float(c.restart_max_progress), spec.size
         # the search functions (compiled); benchmarks/phase_latency.py swaps in the same code with tslearn's DTW
-        # (the properties below then run swing_core's Python source with them)
+        # (the properties below then build the core with them: make_core)
         self._searches = (heuristic_search, grid_search)
-        self._core = swing_core
+        self._core = _swing_core
         self._onset = OnsetDetector.from_config(c)
-        self._gate = SampleGate.from_config(c)
-        self._max_gap = float(c.max_gap_s)
+        self._init_gate(c)
         self._restart_drop = float(c.restart_drop_deg)
         self.reset()
 
@@ -562,7 +513,7 @@ class PhaseEstimator:
     @_heuristic_search.setter
     def _heuristic_search(self, fn) -> None:
         self._searches = (fn, self._searches[1])
-        self._core = _core_with(*self._searches)
+        self._core = make_core(*self._searches)
 
     @property
     def _grid_search(self):
@@ -571,19 +522,15 @@ class PhaseEstimator:
     @_grid_search.setter
     def _grid_search(self, fn) -> None:
         self._searches = (self._searches[0], fn)
-        self._core = _core_with(*self._searches)
+        self._core = make_core(*self._searches)
 
     # ------------------------------------------------------------------ state
     def reset(self) -> None:
         """Forget the current swing: the next samples are searched for a new onset."""
         self._buf.clear()
         self._onset.reset()
-        self._gate.reset()
-        self._in_swing = False
-        self._last_t = -math.inf
-        self._swing_index = -1
+        self._reset_stream()
         self._start_swing_state()
-        self._last = Estimate(0.0, float(self.reference_knee_deg[0]), True, -1, (0.0, 1.0, 0.0), "none")
 
     def _start_swing_state(self) -> None:
         a = self._arena
@@ -598,48 +545,25 @@ class PhaseEstimator:
         a[_CS_START] = self._rs_start
         a[_PROGRESS] = 0.0
 
-    @property
-    def last(self) -> Estimate:
-        """The most recent estimate (the one a rejected sample repeats)."""
-        return self._last
+    # ----------------------------------------------------------------- update (GatedMethod.update)
+    def _on_gap(self) -> None:
+        # a gap this long cannot be inside one crossing swing: start looking for a new onset
+        self._in_swing = False
+        self._buf.clear()
+        self._onset.rearm()
 
-    # ----------------------------------------------------------------- update
-    def update(self, t_s, thigh_deg) -> Estimate:
-        """Feed one sample (time s, thigh angle deg); return the current :class:`Estimate`. Never raises."""
-        t, v, action, problem = self._gate.check(t_s, thigh_deg)
-        if action == REJECT:
-            return self._reject(problem)
-        if action == NEW_STREAM:  # the clock restarted or jumped (stream.SampleGate): as after reset()
-            self.reset()
-            self._gate.check(t, v)
-        if t - self._last_t > self._max_gap and self._last_t > -math.inf:
-            # a gap this long cannot be inside one crossing swing: start looking for a new onset
+    def _advance(self, t: float, v: float, prev_t: float) -> Estimate:
+        if not self._in_swing:
+            return self._pre_onset(t, v)
+        drop = max(self._restart_drop, self._onset.noise_sigma_deg())
+        code = self._core(self._arena, self._plen, t, v, drop, _SAMPLE)
+        if code == _RESTART:
+            # the thigh fell well below the swing's start early on: that onset was false, restart the search
             self._in_swing = False
-            self._buf.clear()
             self._onset.rearm()
-        self._last_t = t
-        try:
-            if not self._in_swing:
-                est = self._pre_onset(t, v)
-            else:
-                drop = max(self._restart_drop, self._onset.noise_sigma_deg())
-                code = self._core(self._arena, self._plen, t, v, drop, _SAMPLE)
-                if code == _RESTART:
-                    # the thigh fell well below the swing's start early on: that onset was false, restart the
-                    # search
-                    self._in_swing = False
-                    self._onset.rearm()
-                    self._buf.k = int(self._arena[_K])
-                    est = self._pre_onset(t, v)
-                else:
-                    est = self._estimate(code)
-        except Exception as exc:  # noqa: BLE001  # pragma: no cover - defensive: a control loop must never see an exception
-            return self._reject(f"internal error: {type(exc).__name__}")
-        self._last = est
-        return est
-
-    def _reject(self, reason: str) -> Estimate:
-        return self._last._replace(valid=False, reason=reason)
+            self._buf.k = int(self._arena[_K])
+            return self._pre_onset(t, v)
+        return self._estimate(code)
 
     def noise_sigma_deg(self) -> float:
         """Thigh noise level (deg) estimated from the samples before onset (0 until three samples)."""
@@ -656,13 +580,12 @@ class PhaseEstimator:
                 self._in_swing = True
                 self._swing_index += 1
                 self._start_swing_state()
-                self._arena[_K] = self._buf.k  # the in-swing buffer is swing_core's from here on
+                self._arena[_K] = self._buf.k  # the in-swing buffer is _swing_core's from here on
                 return self._estimate(self._core(self._arena, self._plen, t, v, 0.0, _MATCH_ONLY))
-        return Estimate(0.0, float(self.reference_knee_deg[0]), True, -1, (0.0, 1.0, 0.0), "none",
-                        swing_index=self._swing_index)
+        return self._idle()
 
     def _estimate(self, code: int) -> Estimate:
-        """The :class:`Estimate` of a swing_core call's result."""
+        """The :class:`Estimate` of a _swing_core call's result."""
         if code == _NO_MATCH:
             return self._last._replace(valid=True, reason="no match", onset=True, swing_index=self._swing_index)
         p, knee, end, t_y, s_y, s_x, case, cost, evaluations = self._result.tolist()

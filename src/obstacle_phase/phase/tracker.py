@@ -67,9 +67,9 @@ import numba as nb
 import numpy as np
 
 from obstacle_phase.phase.config import PhaseConfig
-from obstacle_phase.phase.estimator import Estimate, _as_reference, check_reference_range
+from obstacle_phase.phase.method import Estimate, GatedMethod, checked_reference
 from obstacle_phase.phase.onset import NEW_MIN, OnsetDetector
-from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate, SwingBuffer
+from obstacle_phase.phase.stream import SwingBuffer
 
 __all__ = ["ProgressTracker"]
 
@@ -296,7 +296,7 @@ def _interp_ref(ref: np.ndarray, p: np.ndarray) -> np.ndarray:
 _warmed = False
 
 
-class ProgressTracker:
+class ProgressTracker(GatedMethod):
     """Grid-filter progress tracker of the crossing swing (see module).
 
     Parameters
@@ -312,11 +312,8 @@ class ProgressTracker:
     def __init__(self, *, reference_thigh_deg, reference_knee_deg, expected_swing_s: float | None = None,
                  config: PhaseConfig | None = None):
         c = self.config = config or PhaseConfig()
-        rs = check_reference_range(_as_reference(reference_thigh_deg, "reference_thigh_deg", 8),
-                                   "reference_thigh_deg", c)
-        self.reference_thigh_deg = rs
-        self.reference_knee_deg = check_reference_range(_as_reference(reference_knee_deg, "reference_knee_deg", 2),
-                                                        "reference_knee_deg", c)
+        rs = self.reference_thigh_deg = checked_reference(reference_thigh_deg, "reference_thigh_deg", 8, c)
+        self.reference_knee_deg = checked_reference(reference_knee_deg, "reference_knee_deg", 2, c)
         d = float(c.tracker_expected_swing_s if expected_swing_s is None else expected_swing_s)
         if not (math.isfinite(d) and d > 0):
             raise ValueError(f"expected_swing_s: expected a finite duration > 0 s, got {expected_swing_s!r}")
@@ -375,10 +372,9 @@ class ProgressTracker:
         self._v0_shift = float(c.tracker_start_level_shift_sigma)
         self._v0 = 0.0
         self._onset = OnsetDetector.from_config(c)
-        self._gate = SampleGate.from_config(c)
+        self._init_gate(c)
         self._buf = SwingBuffer(int(c.max_swing_samples))
         self._recent_q = int(c.restart_mean_samples) - 1
-        self._max_gap = float(c.max_gap_s)
         self.reset()
         _warm_up(self)
 
@@ -386,47 +382,21 @@ class ProgressTracker:
     def reset(self) -> None:
         """Forget the current swing and the noise estimate: the next samples are searched for a new onset."""
         self._onset.reset()
-        self._gate.reset()
-        self._in_swing = False
-        self._last_t = -math.inf
-        self._swing_index = -1
+        self._reset_stream()
         self._buf.clear()
         self._progress = 0.0
-        self._last = self._idle()
-
-    def _idle(self) -> Estimate:
-        return Estimate(0.0, float(self.reference_knee_deg[0]), True, -1, (0.0, 1.0, 0.0), "none",
-                        swing_index=self._swing_index)
-
-    @property
-    def last(self) -> Estimate:
-        """The most recent estimate (the one a rejected sample repeats)."""
-        return self._last
 
     def noise_sigma_deg(self) -> float:
         return self._onset.noise_sigma_deg()
 
-    # ----------------------------------------------------------------- update
-    def update(self, t_s, thigh_deg) -> Estimate:
-        """Feed one sample (time s, thigh angle deg); return the current :class:`Estimate`. Never raises."""
-        t, v, action, problem = self._gate.check(t_s, thigh_deg)
-        if action == REJECT:
-            return self._last._replace(valid=False, reason=problem)
-        if action == NEW_STREAM:  # the clock restarted or jumped: as after reset()
-            self.reset()
-            self._gate.check(t, v)
-        try:
-            if self._last_t > -math.inf and t - self._last_t > self._max_gap:
-                self._in_swing = False
-                self._onset.rearm()
-                self._buf.clear()
-            prev_t = self._last_t
-            self._last_t = t
-            est = self._in_swing_update(t, v, prev_t) if self._in_swing else self._pre_onset(t, v, prev_t)
-        except Exception as exc:  # noqa: BLE001  # pragma: no cover - defensive: a control loop must never see an exception
-            return self._last._replace(valid=False, reason=f"internal error: {type(exc).__name__}")
-        self._last = est
-        return est
+    # ----------------------------------------------------------------- update (GatedMethod.update)
+    def _on_gap(self) -> None:
+        self._in_swing = False
+        self._onset.rearm()
+        self._buf.clear()
+
+    def _advance(self, t: float, v: float, prev_t: float) -> Estimate:
+        return self._in_swing_update(t, v, prev_t) if self._in_swing else self._pre_onset(t, v, prev_t)
 
     def _to_reservoir(self, t: float, v: float) -> None:
         """A new minimum: the swing, if it starts, starts here; every hypothesis back in the reservoir."""
