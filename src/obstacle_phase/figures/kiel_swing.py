@@ -23,7 +23,10 @@ CAPTION = ("Fig. 3 reproduced on a real crossing: the trailing (left) leg of the
            "virtual knee point (functional knee centre of the thigh and shank clusters: the set has no knee "
            "marker); knee = thigh minus shank (knee point to malleolus). Magenta: pre-angle window before the "
            "thigh minimum; green: target from that minimum to the next knee minimum. Left: against time; right: "
-           "the thigh-knee plane of Fig. 3.")
+           "the thigh-knee plane of Fig. 3. Knee angles below 0 (at the swing's end, the heel strike, and a few "
+           "degrees in stance) are the marker model's, not a hyperextended knee: the thigh line starts at the iliac marker, in front of and above the hip joint, "
+           "and both lines meet at a computed knee point, so the thigh cluster's motion on soft tissue at the "
+           "fast knee extension and heel strike reads as extension.")
 
 
 def plot_kiel_swing(angles_path: Path, segments_path: Path, trials_path: Path, plot_cfg,
@@ -71,7 +74,9 @@ def plot_kiel_swing(angles_path: Path, segments_path: Path, trials_path: Path, p
     fig.suptitle(f"Kiel validation set, sub-{row['subject']} obstacleHigh: trailing (left) leg over a "
                  f"{height:.0f} mm obstacle", fontsize=9)
     caption = (f"{CAPTION} This recording: {trials['source'].iloc[0] if len(trials) else ''}, "
-               f"{float(row['mocap_rate_hz']):.2f} Hz; pre-angle {t_on - t0:.2f} s, swing {t1 - t_on:.2f} s.")
+               f"{float(row['mocap_rate_hz']):.2f} Hz; pre-angle {t_on - t0:.2f} s, swing {t1 - t_on:.2f} s; knee "
+               f"{float(np.interp(t1, t, kn)):.0f} deg at the swing's end, {float(np.interp(t1 + 0.15, t, kn)):.0f} "
+               f"deg 0.15 s later.")
     fig.tight_layout(rect=(0, 0.17, 1, 0.95))
     save_figure(fig, plot_cfg, png=png, caption=caption)
     return caption
