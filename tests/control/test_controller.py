@@ -232,7 +232,7 @@ def test_the_controller_runs_without_torch(walk, tmp_path):
     assert out.returncode == 0, out.stderr[-2000:]
 
 
-@pytest.mark.xfail(strict=True, reason=(
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "issue 10: on the generator's real-shaped trailing swings (Xu 2025 mean curves) the crossing thighs rise "
     "at 185-264 deg/s over 50 ms and the level steps from standing at 159-204 deg/s (measured on this walk "
     "with the generator at ef0c611; the old generator: 307-331 and 55-216): the 199 deg/s trigger misses one "

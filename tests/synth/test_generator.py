@@ -124,7 +124,7 @@ def test_crossing_toe_clearance_is_measured_on_the_toe_path(default_trials, role
         assert tr.params[f"{role}_toe_clearance_mm"] > lowest - 5.0
 
 
-@pytest.mark.xfail(strict=True, reason=(
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "issue 10, known gap: with the real trailing knee/thigh curves the sagittal model's trailing toe passes "
     "below the obstacle's top in 38 of the 48 default trials (min -244 mm, median -74 mm; 36 before the Kiel "
     "pelvic tilt and lead loading response): it passes the near edge at 0.23 of the swing, the Kiel toe at "
@@ -134,7 +134,7 @@ def test_trailing_toe_clears_the_obstacle_on_the_default_trials(default_trials):
     assert np.all(c > 0), np.sort(c)[:5]
 
 
-@pytest.mark.xfail(strict=True, reason=(
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "issue 10, known gap: with the real knee/thigh curves on the lead leg too, the sagittal model's lead foot "
     "reaches the obstacle late; with the pelvis lag at the lead toe-off (lead thigh minimum at the real hip "
     "minimum) the lead toe passes below the obstacle's top in 23 of the 48 default trials (34 without; median "
