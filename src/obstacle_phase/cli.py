@@ -70,7 +70,12 @@ def _import_run(args: argparse.Namespace) -> int:
     info = TrialInfo(subject=args.subject, trial=args.trial, obstacle_height_mm=args.obstacle_height_mm,
                      obstacle_length_mm=args.obstacle_length_mm, obstacle_distance_mm=args.obstacle_distance_mm,
                      lead_limb=args.lead_limb, imu_clock_offset_s=args.imu_clock_offset_s)
+    from obstacle_phase.outputs import check_outputs
+
     subjects = args.subjects or str(Path(args.out_dir) / "subjects.csv")
+    check_outputs("import", [("output", Path(args.out_dir) / args.subject / f"{args.trial}.mcap")],
+                  [("--mocap", args.mocap), ("--imu", args.imu), ("--subjects", subjects),
+                   ("--import-config", args.import_config)], [("--out-dir", args.out_dir)])
     out = import_trial(args.mocap, args.imu, info, subjects, args.out_dir, config, overwrite=args.force)
     print(out)
     return 0
@@ -216,10 +221,14 @@ def _export_onnx_run(args: argparse.Namespace) -> int:
 
     from obstacle_phase.model.onnx import export_onnx
 
+    from obstacle_phase.outputs import check_outputs
+
     model = Path(args.model)
     if not model.exists():
         raise FileNotFoundError(f"{model}: not found")
-    print(export_onnx(model, Path(args.out) if args.out else model.with_suffix(".onnx")))
+    out = Path(args.out) if args.out else model.with_suffix(".onnx")
+    check_outputs("export-onnx", [("--out", out)], [("MODEL.pt", model)])
+    print(export_onnx(model, out))
     return 0
 
 
@@ -285,13 +294,16 @@ def _replay_run(args: argparse.Namespace) -> int:
     from obstacle_phase.control.replay import replay_recording
     from obstacle_phase.io.mcap_format import summarize_recording
 
+    from obstacle_phase.outputs import check_outputs
+
     rec = Path(args.recording)
     if not rec.exists():
         raise FileNotFoundError(f"{rec}: not found")
     s = summarize_recording(rec)
-    predictor = _load_model(args.model)
     trial = str(s["trial_id"]).replace("/", "_")
     figure = None if args.figure == "none" else Path(args.figure or f"results/figures/replay_{trial}.png")
+    check_outputs("replay", [("--out", args.out), ("--figure", figure)], [("RECORDING", rec), ("--model", args.model)])
+    predictor = _load_model(args.model)
     res = replay_recording(rec, predictor, Path(args.out), _controller_config(args, s["meta"]["leg_length_mm"]),
                            figure=figure)
     print(f"{res['trial_id']}: {res['frames']} frames, {res['swings']} swings, {res['crossings']} crossing(s) "
@@ -330,10 +342,13 @@ def _osl_run(args: argparse.Namespace) -> int:
 
     check_actuator_arguments(rate_hz=args.rate_hz, gear_ratio=args.gear_ratio, knee_zero_rad=args.knee_zero_rad,
                              max_s=args.max_s)
-    require_opensourceleg()
+    from obstacle_phase.outputs import check_outputs
+
     rec = Path(args.recording)
     if not rec.exists():
         raise FileNotFoundError(f"{rec}: not found")
+    check_outputs("osl-replay", [("--log", args.log)], [("RECORDING", rec), ("--model", args.model)])
+    require_opensourceleg()
     predictor = _load_model(args.model)
     leg = RecordingSource(rec).meta.leg_length_mm
     res = osl_replay(rec, predictor, Path(args.log), offline=args.offline, rate_hz=args.rate_hz,

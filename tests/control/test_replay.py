@@ -95,7 +95,7 @@ def test_replay_refuses_to_overwrite_its_recording_and_names_a_missing_model(syn
     same = subprocess.run([sys.executable, "-m", "obstacle_phase.cli", "replay", str(rec), "--out", str(rec),
                            "--model", str(mean_model), "--figure", "none"], capture_output=True, text=True,
                           check=False)
-    assert same.returncode == 1 and "would overwrite its recording" in same.stderr
+    assert same.returncode == 1 and "--out" in same.stderr and "is the input RECORDING" in same.stderr
     missing = subprocess.run([sys.executable, "-m", "obstacle_phase.cli", "replay", str(rec), "--out",
                               str(tmp_path / "r.mcap"), "--model", str(tmp_path / "model.onnx")],
                              capture_output=True, text=True, check=False)
