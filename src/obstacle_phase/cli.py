@@ -220,7 +220,6 @@ def _export_onnx_run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from obstacle_phase.model.onnx import export_onnx
-
     from obstacle_phase.outputs import check_outputs
 
     model = Path(args.model)
@@ -293,7 +292,6 @@ def _replay_run(args: argparse.Namespace) -> int:
 
     from obstacle_phase.control.replay import replay_recording
     from obstacle_phase.io.mcap_format import summarize_recording
-
     from obstacle_phase.outputs import check_outputs
 
     rec = Path(args.recording)
