@@ -232,8 +232,9 @@ def test_bad_bids_input_is_one_line(tmp_path, edit, expected):
 
 
 def test_units_that_cannot_be_reconciled(tmp_path):
-    """Positions 1000 x too large for mm (km-scale speeds) fit none of m, cm, mm: an error naming the unit."""
-    path, _, _, _ = W.write_bids_omc(tmp_path, units="mm", scale=1e6)
+    """Positions 100 x too small for mm (cm/s-scale speeds, a hand's width of extent) fit none of m, cm, mm: an
+    error naming the unit."""
+    path, _, _, _ = W.write_bids_omc(tmp_path, units="mm", scale=0.01)
     with pytest.raises(RecordingError, match=r"_channels\.tsv: column units \(POS\): declared 'mm' gives a marker "
                                              r"speed of .* m/s; expected 0\.3-8\.0 m/s in one of m, cm, mm"):
         _read_mocap_warnings(path)

@@ -17,7 +17,11 @@ split at its widest gap; if that gap is at least :data:`ROLE_GAP_SHARE` of the s
 least :data:`ROLE_MIN_TRIALS` trials, the earlier-peaking side is ``trailing`` (the trailing foot leaves about
 45 cm before the obstacle and the leading foot lands about 28 cm past it, BIOMECH.md, J Sports Sci Med 2014;
 13:724, so the trailing knee peaks over the obstacle earlier in its swing) and the later side ``leading``.
-Otherwise every trial of that (subject, height) is ``unknown``. In the published AB01-AB08 the knee-peak shares
+Otherwise every trial of that (subject, height) is ``unknown``.
+
+Every value is checked before use: inside the plausible joint range of its sheet (:data:`ANGLE_RANGES_DEG`),
+and each cycle spanning at least :data:`MIN_EXCURSION_DEG` (a sheet in radians); a refusal names the file,
+sheet, column and row. In the published AB01-AB08 the knee-peak shares
 are unimodal (about 0.45-0.56 of the swing at every height, no gap near 0.10), so every row is ``unknown``.
 """
 
@@ -44,6 +48,12 @@ LIMB_FILES = {"left": "Left.xlsx", "right": "Right.xlsx"}
 SWING_START_WINDOW = (30, 80)
 #: cycle-index window searched for the knee minimum that ends the swing
 SWING_END_WINDOW = (85, CYCLE_POINTS)
+#: plausible joint angles per sheet, deg: a value outside (1e30, -200) is no joint angle. The published
+#: AB01-AB08 span hip -35..92, knee -11..146, ankle -34..28 deg
+ANGLE_RANGES_DEG = {"hip_angle": (-60.0, 150.0), "knee_angle": (-30.0, 170.0), "ankle_angle": (-70.0, 70.0)}
+#: smallest excursion (max - min) of one gait cycle per sheet, deg: a cycle in radians spans about 1/57 of
+#: its excursion in degrees (the published cycles span at least hip 37, knee 57, ankle 17 deg)
+MIN_EXCURSION_DEG = {"hip_angle": 10.0, "knee_angle": 20.0, "ankle_angle": 5.0}
 #: smallest gap in knee-peak share (of the swing) that separates leading from trailing trials
 ROLE_GAP_SHARE = 0.10
 #: fewest trials on each side of that gap
@@ -121,6 +131,16 @@ def _read_workbook(path: Path) -> dict[str, np.ndarray | list]:
                     f"{where}: cycle of {n_points} numeric points; expected {CYCLE_POINTS} (heel strike to heel "
                     "strike)"
                 )
+            lo, hi = ANGLE_RANGES_DEG[sheet]
+            far = ~((cycle >= lo) & (cycle <= hi))
+            if far.any():
+                k = int(np.flatnonzero(far)[0])
+                raise DataError(f"{where}, row {k + 2}: {cycle[k]:.6g}; expected a joint angle in [{lo:g}, {hi:g}] "
+                                "deg")
+            span = float(cycle.max() - cycle.min())
+            if span < MIN_EXCURSION_DEG[sheet]:
+                raise DataError(f"{where}: the cycle spans {span:.3g}; expected at least {MIN_EXCURSION_DEG[sheet]:g} "
+                                "deg over a gait cycle (radians?)")
             values[:, j] = cycle
         out[sheet] = values
     out["labels"] = labels or []

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from obstacle_phase.errors import RecordingError
+from obstacle_phase.io._bounds import CUT_CHECK_ROWS, check_last_row_not_cut
 
 _RATE_RE = re.compile(r"^//\s*(update rate|sample rate)\s*:\s*([0-9.eE+-]+)\s*hz", re.IGNORECASE)
 #: Xsens IMUs sample at most at 1 kHz (MTi-600 2 kHz): a header rate above this is not a rate
@@ -59,10 +60,14 @@ def parse_table(path: Path) -> tuple[float | None, list[str], np.ndarray, list[i
     n_col = len(columns)
     rows = []
     line_nos = []
+    recent: list[list[str]] = []  # the cells of the last rows, for the cut-number check
     for k, ln in enumerate(lines[i + 1:], i + 2):
         if not ln.strip():
             continue
         cells = [c.strip() for c in ln.split(delim)]
+        recent.append(cells)
+        if len(recent) > CUT_CHECK_ROWS + 1:
+            del recent[0]
         while len(cells) > n_col and cells[-1] == "":
             cells.pop()
         if len(cells) > n_col:
@@ -84,6 +89,7 @@ def parse_table(path: Path) -> tuple[float | None, list[str], np.ndarray, list[i
     if len(rows) < 2:
         raise RecordingError(f"{path}: data: expected at least 2 samples (a rate and a motion), got "
                              f"{len(rows)}")
+    check_last_row_not_cut(path, recent[:-1], recent[-1], line_nos[-1], columns)
     return rate, columns, np.array(rows, dtype=float), line_nos
 
 

@@ -14,7 +14,9 @@ for these recordings). A dropped packet (a counter step of 2 to ``max_gap_packet
 ``t_s``; a repeated or backwards counter, or a larger jump, is an error.
 
 Quaternions are orientation sensor -> global (ENU, z up), w first (Quat_q0 is w). They are checked to be unit
-within 1 % and renormalised.
+within 1 % and renormalised, and to move as a body segment can (:func:`obstacle_phase.io._bounds.check_orientations`:
+no stuck run, no jump faster than 40 rad/s, the vertical agreeing with the accelerometer's gravity when
+still); accelerations are bounded (``MAX_ABS_ACC_MPS2``).
 
 Sagittal angles (:func:`sagittal_angles`) are heading independent: walking laps turn, so no global forward
 axis is used. Each segment's flexion axis is found in its own sensor frame as the principal axis of its
@@ -39,6 +41,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from obstacle_phase.io._bounds import MAX_ABS_ACC_MPS2, check_abs_bound, check_orientations
 from obstacle_phase.io._tables import angular_velocity_radps, find_columns, parse_table, rotations
 from obstacle_phase.io.recording import RecordingError
 
@@ -147,8 +150,11 @@ def read_awinda_txt(path: str | os.PathLike, rate_hz: float | None = None,
                              f"(norm 1 +- {QUAT_NORM_TOLERANCE}), got norm {norm[k]:.4f}")
     quat = quat / norm[:, None]
     acc = values[:, [idx["Acc_X"], idx["Acc_Y"], idx["Acc_Z"]]]
+    check_abs_bound(path, acc, MAX_ABS_ACC_MPS2, "an acceleration in m/s^2", line_nos, ["Acc_X", "Acc_Y", "Acc_Z"])
+    t_s = (counter - counter[0]) / rate
+    check_orientations(path, quat, t_s, acc, line_nos, rate)
     dev = header.get("DeviceId") or device_id_from_name(path) or path.stem
-    return AwindaStream(t_s=(counter - counter[0]) / rate, packet_counter=counter, acc_mps2=acc, quat_wxyz=quat,
+    return AwindaStream(t_s=t_s, packet_counter=counter, acc_mps2=acc, quat_wxyz=quat,
                         rate_hz=float(rate), device_id=dev.upper(), source=path.name, header=header)
 
 

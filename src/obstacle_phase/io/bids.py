@@ -18,8 +18,19 @@ Units are read from ``channels.tsv`` and checked against the data, because expor
 - accelerations (ACC): the median over sensors of each sensor's median norm is about 1 g at walking pace
   (gravity dominates): 0.5-2 g, i.e. 4.9-19.6 in ``m/s^2`` or 0.5-2 in g, ranges a factor 9.8 apart (the Kiel
   IMU file says ``m/s^2`` and holds g, median 1.03: converted with one warning);
-- angular rates (ANGVEL): ``rad/s`` or ``deg/s`` as declared; more than 40 rad/s at the 99th percentile is
-  not a human segment and is an error.
+- angular rates (ANGVEL): ``rad/s`` or ``deg/s`` as declared, checked by the sensor's 99th-percentile rate
+  while it moves (its acceleration norm varies by more than :data:`MOVING_ACC_STD_G`): a limb segment in a
+  walk turns faster than :data:`MIN_WALKING_GYRO_P99_RADPS` and slower than :data:`MAX_GYRO_RADPS`; a
+  declared unit outside that range when the other unit fits is converted with one warning (rad/s labelled
+  deg/s reads 57x too slow), and no unit that fits is an error.
+
+Every number is bounded before any linear algebra (a 1e200 marker coordinate would make the cluster SVD of the
+virtual knee run for ever): ``inf`` is refused anywhere, positions beyond
+:data:`~obstacle_phase.io.markers.MAX_ABS_POSITION` (in the file's unit, then in mm), accelerations beyond
+:data:`MAX_ABS_ACC_MPS2` and angular rates beyond :data:`MAX_GYRO_RADPS` are refused, naming the line and
+column. ``SamplingFrequency`` is checked against the file's own evidence of its rate: the per-channel
+``sampling_frequency`` column of ``channels.tsv``, ``SamplingFrequencyEffective`` and the number of rows over
+``RecordingDuration``, each present one within :data:`RATE_AGREEMENT_FRACTION`.
 
 The repeated-ACC export bug (Kiel: every ANGVEL and MAGN column equals the ACC column of its sensor) is
 detected per sensor; those channels are refused: such a sensor cannot be an IMU input (no angular rate).
@@ -46,6 +57,7 @@ from pathlib import Path
 import numpy as np
 
 from obstacle_phase.errors import RecordingError
+from obstacle_phase.io._bounds import CUT_CHECK_ROWS, MAX_ABS_ACC_MPS2, MAX_GYRO_RADPS, check_last_row_not_cut
 from obstacle_phase.io.config import ImportConfig
 
 #: walking speed of tracked points (95th percentile, median over points) a position unit must give, m/s
@@ -57,7 +69,15 @@ _STATIC_SPEED_MPS = 0.05
 _POS_UNITS_M = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 _G_MPS2 = 9.80665
 _ACC_NORM_G_RANGE = (0.5, 2.0)
-_MAX_GYRO_RADPS = 40.0
+#: a limb sensor's 99th-percentile angular rate while walking is above this (shank and thigh peak at 3-6
+#: rad/s); rad/s data labelled deg/s read 57x lower, about 0.05-0.1, rad/s
+MIN_WALKING_GYRO_P99_RADPS = 0.5
+#: the sensor counts as moving (the walking-rate check applies) when its acceleration norm's standard
+#: deviation exceeds this, g (a sensor lying still: about 0.005 g)
+MOVING_ACC_STD_G = 0.05
+#: the rates a file states (SamplingFrequency, per-channel sampling_frequency, rows / RecordingDuration) must
+#: agree within this fraction
+RATE_AGREEMENT_FRACTION = 0.01
 _MISSING = {"", "n/a", "nan", "NaN", "NA"}
 
 
@@ -128,6 +148,10 @@ def _read_tsv_rows(path: Path) -> list[list[str]]:
         # a file cut inside its last row: an empty cell would pass as n/a and a cut number as a value
         raise RecordingError(f"{path}: line {text.count(chr(10)) + 1}: expected the last row to end with a line "
                              "break (the file looks cut mid-row)")
+    if len(rows) > 2:  # cut mid-number, then given a line break: the last row's number formats
+        last_line = len(text.rstrip("\r\n").split("\n"))
+        check_last_row_not_cut(path, rows[-CUT_CHECK_ROWS - 1:-1], rows[-1], last_line,
+                               None if _numeric_row(rows[0]) else rows[0])
     return rows
 
 
@@ -214,9 +238,52 @@ def read_bids_motion(motion_tsv: str | os.PathLike) -> BidsMotion:
                                      f"n/a, got {c!r}") from None
     if len(values) < 2:
         raise RecordingError(f"{path}: data: expected at least 2 samples, got {len(values)}")
+    inf = np.isinf(values)
+    if inf.any():
+        r, c = np.argwhere(inf)[0]
+        raise RecordingError(f"{path}: line {r + start + 1}, column {names[c]}: expected a finite number or n/a, "
+                             f"got {values[r, c]!r}")
+    _check_rate(float(rate), sidecar, ch, len(values), path, js_path, ch_path)
     return BidsMotion(path=path, names=names, types=[t.upper() for t in ch["type"]], units=ch["units"],
                       points=ch["tracked_point"], components=[c.lower() for c in ch["component"]], values=values,
                       rate_hz=float(rate), sidecar=sidecar)
+
+
+def _check_rate(rate: float, sidecar: dict, ch: dict, n_rows: int, path: Path, js_path: Path,
+                ch_path: Path) -> None:
+    """``SamplingFrequency`` against the file's own evidence of its rate (module docstring)."""
+    tol = RATE_AGREEMENT_FRACTION
+    for name, cell in zip(ch["name"], ch.get("sampling_frequency", [])):
+        if cell in _MISSING:
+            continue
+        try:
+            f = float(cell)
+        except ValueError:
+            raise RecordingError(f"{ch_path}: column sampling_frequency ({name}): expected a rate in Hz or n/a, "
+                                 f"got {cell!r}") from None
+        if not abs(f - rate) <= tol * rate:
+            raise RecordingError(f"{ch_path}: column sampling_frequency ({name}): {f:g} Hz; expected the "
+                                 f"SamplingFrequency {rate:g} Hz of {js_path.name} within {tol:.0%}")
+    eff = sidecar.get("SamplingFrequencyEffective")
+    if isinstance(eff, (int, float)) and not isinstance(eff, bool) and not abs(eff - rate) <= tol * rate:
+        raise RecordingError(f"{js_path}: field SamplingFrequency: {rate:g} Hz; expected SamplingFrequencyEffective "
+                             f"{eff:g} Hz within {tol:.0%}")
+    dur = sidecar.get("RecordingDuration")
+    if isinstance(dur, (int, float)) and not isinstance(dur, bool) and math.isfinite(dur) and dur > 0:
+        got = n_rows / rate
+        if not abs(got - dur) <= tol * dur + 1.0 / rate:
+            raise RecordingError(f"{js_path}: field SamplingFrequency: {rate:g} Hz makes the {n_rows} rows of "
+                                 f"{path.name} last {got:.4g} s; expected RecordingDuration {dur:g} s within "
+                                 f"{tol:.0%} (the rate looks {dur / got:.3g}x off)")
+
+
+def _check_bound(arr: np.ndarray, limit: float, path: Path, columns: list[str], what: str) -> None:
+    """:class:`RecordingError` naming the first sample and column of ``arr`` (N, 3) beyond +-``limit``."""
+    far = np.abs(np.nan_to_num(arr, nan=0.0)) > limit
+    if far.any():
+        r, c = np.argwhere(far)[0]
+        raise RecordingError(f"{path}: sample {r + 1}, column {columns[c]}: {float(arr[r, c]):.6g}; expected {what} "
+                             f"within +-{limit:g}")
 
 
 def _numeric_row(cells: list[str]) -> bool:
@@ -313,6 +380,39 @@ def acceleration_factor_mps2(motion: BidsMotion) -> float:
             return f
     raise RecordingError(f"{ch_path}: column units (ACC): declared {declared!r} gives a median acceleration "
                          f"norm of {norm_g:.3g} g; expected about 1 g ({lo:g}-{hi:g}) in m/s^2 or g")
+
+
+_GYRO_UNITS_RADPS = {"rad/s": 1.0, "rads-1": 1.0, "deg/s": math.pi / 180.0, "degree/s": math.pi / 180.0,
+                     "degrees/s": math.pi / 180.0, "°/s": math.pi / 180.0}
+
+
+def gyro_factor_radps(motion: BidsMotion, point: str, acc_mps2: np.ndarray) -> float:
+    """Factor from the ANGVEL values of ``point`` to rad/s: the declared unit checked by the sensor's
+    99th-percentile rate (module docstring); ``acc_mps2`` (N, 3) says whether it moves."""
+    ch_path = sidecar_paths(motion.path)[0]
+    declared = _one_unit(motion, "ANGVEL").strip().lower().replace(" ", "")
+    if declared not in _GYRO_UNITS_RADPS:
+        raise RecordingError(f"{ch_path}: column units (ANGVEL): expected rad/s or deg/s, got {declared!r}")
+    p99 = float(np.percentile(np.linalg.norm(motion.xyz(point, "ANGVEL"), axis=1), 99))  # declared unit
+    moving = float(np.std(np.linalg.norm(acc_mps2, axis=1))) / _G_MPS2 > MOVING_ACC_STD_G
+    lo = MIN_WALKING_GYRO_P99_RADPS if moving else 0.0
+
+    def fits(factor: float) -> bool:
+        return lo <= p99 * factor <= MAX_GYRO_RADPS
+
+    f = _GYRO_UNITS_RADPS[declared]
+    if fits(f):
+        return f
+    for name in ("rad/s", "deg/s"):
+        g = _GYRO_UNITS_RADPS[name]
+        if g != f and fits(g):
+            _warn_once(motion, f"{ch_path}: units (ANGVEL): the file says {declared!r} but sensor {point}'s rates "
+                               f"are in {name} (99th percentile {p99 * g:.2f} rad/s read as {name}, "
+                               f"{p99 * f:.3g} rad/s as declared); converted", ch_path)
+            return g
+    raise RecordingError(f"{ch_path}: column units (ANGVEL): declared {declared!r} gives sensor {point} a "
+                         f"99th-percentile rate of {p99 * f:.3g} rad/s; expected {lo:g}-{MAX_GYRO_RADPS:g} rad/s "
+                         f"for a {'moving ' if moving else ''}body segment in rad/s or deg/s")
 
 
 def repeated_acc_points(motion: BidsMotion) -> dict[str, list[str]]:
@@ -445,8 +545,15 @@ def read_bids_mocap(motion_tsv: str | os.PathLike, config: ImportConfig | None =
     if not pts:
         raise RecordingError(f"{sidecar_paths(motion.path)[0]}: column type: expected POS channels (x, y, z "
                              "per tracked point) in a mocap file")
+    from obstacle_phase.io.markers import MAX_ABS_POSITION
+
+    for p in pts:  # before the unit check and the cluster SVDs: a damaged number never reaches them
+        _check_bound(motion.xyz(p, "POS"), MAX_ABS_POSITION, motion.path, motion.xyz_columns(p, "POS"),
+                     "a position (file unit)")
     factor = position_factor_mm(motion)
     xyz = {p: motion.xyz(p, "POS") * factor for p in pts}
+    for p in pts:
+        _check_bound(xyz[p], MAX_ABS_POSITION, motion.path, motion.xyz_columns(p, "POS"), "a position in mm")
     n = len(motion.values)
     out = np.full((n, len(MARKERS), 3), np.nan)
     landmarks: dict[str, str] = {}
@@ -531,23 +638,17 @@ def read_bids_imu(motion_tsv: str | os.PathLike, config: ImportConfig | None = N
     if point not in motion.tracked_points("ANGVEL"):
         raise RecordingError(f"{ch_path}: channels {point}_ANGVEL_x/y/z: missing (expected angular rates of "
                              f"the IMU sensor {point})")
-    acc = motion.xyz(point, "ACC") * acceleration_factor_mps2(motion)
-    gyr = motion.xyz(point, "ANGVEL")
-    gunit = _one_unit(motion, "ANGVEL").strip().lower().replace(" ", "")
-    if gunit in ("deg/s", "degree/s", "degrees/s", "°/s"):
-        gyr = np.radians(gyr)
-    elif gunit not in ("rad/s", "rads-1"):
-        raise RecordingError(f"{ch_path}: column units (ANGVEL): expected rad/s or deg/s, got {gunit!r}")
-    p99 = float(np.nanpercentile(np.linalg.norm(gyr, axis=1), 99))
-    if p99 > _MAX_GYRO_RADPS:
-        raise RecordingError(f"{ch_path}: column units (ANGVEL): declared {gunit!r} gives {p99:.0f} rad/s at "
-                             f"the 99th percentile; expected below {_MAX_GYRO_RADPS:g} rad/s for a body segment")
-    for name, arr, cols in (("ACC", acc, motion.xyz_columns(point, "ACC")),
-                            ("ANGVEL", gyr, motion.xyz_columns(point, "ANGVEL"))):
+    for name, arr, cols in (("ACC", motion.xyz(point, "ACC"), motion.xyz_columns(point, "ACC")),
+                            ("ANGVEL", motion.xyz(point, "ANGVEL"), motion.xyz_columns(point, "ANGVEL"))):
         bad = ~np.isfinite(arr)
         if bad.any():
             r, c = np.argwhere(bad)[0]
             raise RecordingError(f"{motion.path}: sample {r + 1}, column {cols[c]}: expected a number ({name})")
+    acc = motion.xyz(point, "ACC") * acceleration_factor_mps2(motion)
+    _check_bound(acc, MAX_ABS_ACC_MPS2, motion.path, motion.xyz_columns(point, "ACC"), "an acceleration in m/s^2")
+    gyr = motion.xyz(point, "ANGVEL") * gyro_factor_radps(motion, point, acc)
+    _check_bound(gyr, MAX_GYRO_RADPS, motion.path, motion.xyz_columns(point, "ANGVEL"),
+                 "an angular rate in rad/s")
     t = motion.t_s
     quat = estimate_orientation(t, acc, gyr, config)
     free = free_acceleration(quat, acc, config.gravity_mps2)

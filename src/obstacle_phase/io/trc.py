@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from obstacle_phase.errors import RecordingError
+from obstacle_phase.io._bounds import CUT_CHECK_ROWS, MAX_TIMESTAMP_S, check_last_row_not_cut
 from obstacle_phase.io.config import ImportConfig
 from obstacle_phase.io.markers import MocapData, mocap_from_arrays, unit_factor_mm
 
@@ -138,9 +139,10 @@ def read_trc(path: str | os.PathLike, config: ImportConfig | None = None) -> Moc
             raise RecordingError(f"{path}: line {line_no}: expected at most {width} cells "
                                  f"(Frame#, Time, 3 x {n_markers} markers), got {len(c)}")
         try:
-            frame_no[r] = int(float(c[0]))
+            frame = float(c[0])
+            frame_no[r] = int(frame) if abs(frame) < 2.0**62 else np.iinfo(np.int64).max
             time_col[r] = float(c[1])
-        except (ValueError, IndexError):
+        except (ValueError, IndexError, OverflowError):
             raise RecordingError(f"{path}: line {line_no}, field Frame#/Time: expected numbers, got "
                                  f"{c[:2]!r}") from None
         try:
@@ -154,6 +156,20 @@ def read_trc(path: str | os.PathLike, config: ImportConfig | None = None) -> Moc
         # ("-411.456" -> "-41") as a value, so a last row without its line break is never trusted
         raise RecordingError(f"{path}: line {rows[-1][0]}: expected the last data row to end with a line break "
                              "(the file looks cut mid-row; export it again)")
+    if len(rows) > 2:  # cut mid-number, then given a line break: the last row's number formats
+        names = ["Frame#", "Time"] + [f"{lab} {ax}" for lab in labels for ax in "XYZ"]
+        check_last_row_not_cut(path, [cells(ln) for _, ln in rows[-CUT_CHECK_ROWS - 1:-1]], cells(rows[-1][1]),
+                               rows[-1][0], names)
+    bad_t = ~(np.abs(time_col) <= MAX_TIMESTAMP_S)
+    if bad_t.any():
+        i = int(np.flatnonzero(bad_t)[0])
+        raise RecordingError(f"{path}: line {rows[i][0]}, field Time: {time_col[i]!r}; expected a time within "
+                             f"+-{MAX_TIMESTAMP_S:g} s")
+    bad_f = ~(np.abs(frame_no / rate_hz) <= MAX_TIMESTAMP_S)
+    if bad_f.any():
+        i = int(np.flatnonzero(bad_f)[0])
+        raise RecordingError(f"{path}: line {rows[i][0]}, field Frame#: {frame_no[i]}; expected a frame number "
+                             f"within +-{MAX_TIMESTAMP_S:g} s at DataRate {rate_hz:g} Hz")
     if n_frames and np.any(np.diff(frame_no) <= 0):
         i = int(np.flatnonzero(np.diff(frame_no) <= 0)[0]) + 1
         raise RecordingError(f"{path}: line {rows[i][0]}, field Frame#: expected strictly increasing frame "

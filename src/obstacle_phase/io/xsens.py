@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from obstacle_phase.errors import RecordingError
+from obstacle_phase.io._bounds import MAX_ABS_ACC_MPS2, MAX_GYRO_RADPS, check_abs_bound, check_orientations
 from obstacle_phase.io._tables import angular_velocity_radps, find_columns, parse_table
 from obstacle_phase.io.config import ImportConfig
 from obstacle_phase.io.recording import ImuSamples
@@ -200,11 +201,13 @@ def read_xsens(path: str | os.PathLike, config: ImportConfig | None = None) -> X
     if not (math.isfinite(rate) and rate > 0):
         raise RecordingError(f"{path}: rate: expected a rate > 0 Hz from the header or SampleTimeFine, got {rate}")
     acc = _required(path, columns, values, ("Acc_X", "Acc_Y", "Acc_Z"), line_nos, "acceleration in m/s^2")
+    check_abs_bound(path, acc, MAX_ABS_ACC_MPS2, "an acceleration in m/s^2", line_nos, ["Acc_X", "Acc_Y", "Acc_Z"])
     has_quat = any(find_columns(columns, names) is not None for names in _QUAT_SETS)
     if find_columns(columns, ("Gyr_X", "Gyr_Y", "Gyr_Z")) is None and has_quat:
         gyr = None  # Awinda / MT Manager 2022: derived from the quaternions below
     else:
         gyr = _required(path, columns, values, ("Gyr_X", "Gyr_Y", "Gyr_Z"), line_nos, "angular rate in rad/s")
+        check_abs_bound(path, gyr, MAX_GYRO_RADPS, "an angular rate in rad/s", line_nos, ["Gyr_X", "Gyr_Y", "Gyr_Z"])
 
     quat = None
     for names in _QUAT_SETS:
@@ -216,6 +219,7 @@ def read_xsens(path: str | os.PathLike, config: ImportConfig | None = None) -> X
                 raise RecordingError(f"{path}: line {line_nos[k]}, column {names[0]}: expected a unit quaternion, "
                                      f"got norm {norm[k, 0]:.4f}")
             quat = quat / norm
+            check_orientations(path, quat, t_s, acc, line_nos, rate)
             orientation = "file:quaternion"
             break
     else:
@@ -245,6 +249,7 @@ def read_xsens(path: str | os.PathLike, config: ImportConfig | None = None) -> X
     for names in _FREE_SETS:
         if find_columns(columns, names) is not None:
             free = _required(path, columns, values, names, line_nos, "free acceleration in m/s^2")
+            check_abs_bound(path, free, MAX_ABS_ACC_MPS2, "a free acceleration in m/s^2", line_nos, list(names))
             free_source = "file"
             break
     if free is None:
