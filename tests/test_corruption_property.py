@@ -22,7 +22,6 @@ stays fast). The outcome must be one of:
 from __future__ import annotations
 
 import shutil
-import sys
 import warnings
 from pathlib import Path
 
@@ -32,9 +31,6 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 TESTS = Path(__file__).resolve().parent
-for sub in ("io", "fixtures", "model"):
-    if str(TESTS / sub) not in sys.path:
-        sys.path.insert(0, str(TESTS / sub))
 
 from obstacle_phase.errors import ConfigError, DataError, RecordingError
 

@@ -8,11 +8,11 @@ from matplotlib import image as mpimg
 from test_segmentation import _write_inputs
 
 from obstacle_phase.config import PlotConfig, SegmentConfig
+from obstacle_phase.errors import DataError
 from obstacle_phase.figures.fig3 import CAPTION as FIG3_CAPTION
 from obstacle_phase.figures.fig3 import plot_fig3
 from obstacle_phase.figures.table1 import write_table1
 from obstacle_phase.segmentation import segment_dataset
-from obstacle_phase.workflow_io import DataError
 
 
 def _subjects(path):

@@ -11,6 +11,7 @@ import pandas as pd
 import pytest
 
 from obstacle_phase.config import SegmentConfig
+from obstacle_phase.errors import DataError
 from obstacle_phase.model.data import load_dataset
 from obstacle_phase.segmentation import (
     SEGMENT_COLUMNS,
@@ -19,7 +20,6 @@ from obstacle_phase.segmentation import (
     split_trials,
     swing_stream,
 )
-from obstacle_phase.workflow_io import DataError
 
 RATE_HZ = 120.0
 

@@ -20,6 +20,7 @@ from typing import Any
 from obstacle_phase.config_base import check, from_dict, param, to_dict, validate  # noqa: F401
 from obstacle_phase.errors import ConfigError
 from obstacle_phase.model.config import ModelConfig, TrainConfig
+from obstacle_phase.paths import REPO_ROOT
 from obstacle_phase.phase.config import PhaseConfig
 from obstacle_phase.search.config import GAConfig
 from obstacle_phase.sim.config import NoiseConfig, RateConfig, RealConfig
@@ -27,7 +28,7 @@ from obstacle_phase.realimu.config import AwindaConfig
 from obstacle_phase.synth.config import SynthConfig
 
 #: the repository's conf/ folder (absolute: Hydra's initialize() breaks inside Snakemake script: rules)
-CONF_DIR = Path(__file__).resolve().parents[2] / "conf"
+CONF_DIR = REPO_ROOT / "conf"
 
 
 #: the limits every text of the config keeps to (ids, paths, names)

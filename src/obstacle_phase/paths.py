@@ -7,6 +7,10 @@ their paths from here, so a rule and its script cannot disagree.
 from __future__ import annotations
 
 import string
+from pathlib import Path
+
+#: the repository root of this source tree (the folder holding ``Snakefile``, ``conf/`` and ``src/``)
+REPO_ROOT = Path(__file__).resolve().parents[2]
 
 RESULTS = "results"
 

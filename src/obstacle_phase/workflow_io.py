@@ -36,11 +36,10 @@ from pathlib import Path
 from typing import Any
 
 from obstacle_phase.config_base import from_dict
-from obstacle_phase.errors import ConfigError, DataError, RecordingError, UserFacingError  # noqa: F401
+from obstacle_phase.errors import ConfigError, UserFacingError
+from obstacle_phase.paths import REPO_ROOT
 
 log = logging.getLogger("obstacle_phase")
-
-REPO_ROOT = Path(__file__).resolve().parents[2]
 
 
 class _Names(dict):

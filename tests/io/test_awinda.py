@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
+import dataset_writers as W
 import numpy as np
 import pytest
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "fixtures"))
-import dataset_writers as W
 
 from obstacle_phase.io.awinda import (
     AWINDA_DEFAULT_RATE_HZ,

@@ -3,15 +3,12 @@ mocap-only import, the Kiel recording through import -> angles -> segment, bad i
 
 from __future__ import annotations
 
-import sys
 import warnings
 from pathlib import Path
 
+import dataset_writers as W
 import numpy as np
 import pytest
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "fixtures"))
-import dataset_writers as W
 
 from obstacle_phase.cli import main
 from obstacle_phase.config import AnglesConfig, PlotConfig, SegmentConfig

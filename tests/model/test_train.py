@@ -8,13 +8,13 @@ import pytest
 import torch
 from model_toy import toy_dataset
 
+from obstacle_phase.errors import DataError
 from obstacle_phase.model import genome as G
 from obstacle_phase.model.adjust import adjust_knee, blend_weights
 from obstacle_phase.model.config import ModelConfig, TrainConfig
 from obstacle_phase.model.data import from_dataset, validation_split
 from obstacle_phase.model.predictor import Predictor
 from obstacle_phase.model.train import predict_arrays, train_network
-from obstacle_phase.workflow_io import DataError
 
 MC = ModelConfig()
 DENSE = G.Genome((G.LayerGene("dense", 32, "tanh", 0.0),), 1)

@@ -125,13 +125,15 @@ def test_search_killed_mid_run_resumes_from_its_checkpoint(uninterrupted, tmp_pa
     from pathlib import Path
 
     script = (
-        "import sys; sys.path.insert(0, {!r}); sys.path.insert(0, {!r})\n"
         "from test_ga import tiny_ctx\n"
         "from obstacle_phase.search.ga import run_search\n"
         "import time\n"
-        "run_search(tiny_ctx(), threads=1, checkpoint_dir={!r}, on_generation=lambda g: time.sleep(600))\n"
-    ).format(str(Path(__file__).parent), str(Path(__file__).parents[1] / "model"), str(tmp_path))
-    proc = subprocess.Popen([sys.executable, "-c", script])
+        f"run_search(tiny_ctx(), threads=1, checkpoint_dir={str(tmp_path)!r}, on_generation=lambda g: time.sleep(600))\n"
+    )
+    # the child imports this test module and the toy dataset (tests/model) as the test session does
+    helpers = [str(Path(__file__).parent), str(Path(__file__).parents[1] / "model")]
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(helpers + [os.environ.get("PYTHONPATH", "")]))
+    proc = subprocess.Popen([sys.executable, "-c", script], env=env)
     state = tmp_path / "state.json"
     try:
         deadline = time.time() + 300  # generous: the machine may be shared
@@ -148,8 +150,8 @@ def test_search_killed_mid_run_resumes_from_its_checkpoint(uninterrupted, tmp_pa
 
 
 def test_search_on_a_dataset_too_small_to_split_is_a_one_line_data_error():
+    from obstacle_phase.errors import DataError
     from obstacle_phase.search.stage import search_dataset
-    from obstacle_phase.workflow_io import DataError
 
     ds = toy_dataset(4, seed=0)
     ds.split[:] = "test"

@@ -5,11 +5,11 @@ import pandas as pd
 import pytest
 from xu_fixture import walk_angles, xu_table
 
+from obstacle_phase.errors import DataError
 from obstacle_phase.phase.config import PhaseConfig
 from obstacle_phase.sim import real as R
 from obstacle_phase.sim.config import RealConfig
 from obstacle_phase.swings import detect_awinda_crossings
-from obstacle_phase.workflow_io import DataError
 
 
 def small_cfg(**kw):

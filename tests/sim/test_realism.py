@@ -156,15 +156,11 @@ def _write_generated_omc(folder, rate_hz=200.0):
     """A Kiel-layout OMC file (lAsis, lKne, lAnk, lHeel, lToe and the right side's) of one noise-free
     generator trial (planted feet, known events): points in mm, x forward, y left, z up. Returns (motion_tsv,
     sim)."""
-    import sys
-    from pathlib import Path
+    from dataset_writers import write_bids_motion
 
     from obstacle_phase.rng import stage_rng
     from obstacle_phase.synth.generator import simulate
     from obstacle_phase.synth.kinematics import forward_kinematics
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "fixtures"))
-    from dataset_writers import write_bids_motion
 
     cfg = SynthConfig()
     sim = simulate(DataConfig().subjects[0], cfg, stage_rng(0, "test", "kiel"))

@@ -3,14 +3,9 @@ own writer, the floor-slope fit, the generator's kinematics measured the same wa
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
+import dataset_writers as W
 import numpy as np
 import pytest
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "fixtures"))
-import dataset_writers as W
 
 from obstacle_phase.config import DataConfig
 from obstacle_phase.datasets.kiel import FLAT_FOOT_SPEED_MM_S, crossing_kinematics, floor_slope

@@ -231,8 +231,8 @@ def _files(tmp_path, sim_inputs, drop=None, extra_trial=False):
 
 
 def test_bad_simulation_inputs_fail_naming_the_file_and_field(sim_inputs, tmp_path):
+    from obstacle_phase.errors import DataError
     from obstacle_phase.sim.experiments import load_sim_inputs
-    from obstacle_phase.workflow_io import DataError
 
     good = load_sim_inputs(*_files(tmp_path, sim_inputs))
     assert [t.trial_id for t in good.trials] == [t.trial_id for t in sim_inputs.trials]

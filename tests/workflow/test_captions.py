@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import importlib
 import inspect
-import sys
 import textwrap
 from pathlib import Path
 
@@ -61,7 +60,8 @@ def test_the_figure_saves_its_caption(module):
 
 
 def test_every_figure_marked_for_the_report_has_its_caption_here():
-    from obstacle_phase.workflow_io import REPO_ROOT, _workflow
+    from obstacle_phase.paths import REPO_ROOT
+    from obstacle_phase.workflow_io import _workflow
 
     wf = _workflow((), REPO_ROOT)
     figures = {Path(f.flags["report"].caption).name for r in wf.rules for f in r.output
@@ -71,7 +71,6 @@ def test_every_figure_marked_for_the_report_has_its_caption_here():
 
 
 if __name__ == "__main__":
-    sys.path.insert(0, str(ROOT / "src"))
     for rst, module in FIGURE_CAPTIONS.items():
         (REPORT / rst).write_text(rst_text(_caption(module)))
         print(REPORT / rst)

@@ -20,8 +20,6 @@ from obstacle_phase import paths as P
 from obstacle_phase.datasets.xu import write_xu_workbook
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "tests" / "sim"))
-sys.path.insert(0, str(REPO / "tests" / "fixtures"))
 import dataset_writers as W
 from xu_fixture import walk_angles, xu_table
 

@@ -16,6 +16,7 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 
 from obstacle_phase.errors import RecordingError
+from obstacle_phase.paths import REPO_ROOT
 
 MANIFEST_COLUMNS: tuple[str, ...] = ("trial_id", "subject", "trial", "path", "truth_path", "obstacle_height_mm",
                                      "obstacle_length_mm", "obstacle_distance_mm", "status")
@@ -27,8 +28,6 @@ _LEG_TOL_MM = 0.5
 
 
 def _repo_relative(path: Path) -> str:
-    from obstacle_phase.workflow_io import REPO_ROOT
-
     p = path.resolve()
     try:
         return p.relative_to(REPO_ROOT).as_posix()
