@@ -20,7 +20,7 @@ from obstacle_phase.model import genome as G
 from obstacle_phase.model.config import LAYER_TYPES, ModelConfig, TrainConfig
 from obstacle_phase.model.data import from_dataset
 from obstacle_phase.model.network import Normalisation, Shapes, build_network
-from obstacle_phase.model.onnx import OnnxPredictor, export_onnx
+from obstacle_phase.model.onnx import OnnxPredictor, export_onnx, load_predictor
 from obstacle_phase.model.predictor import Predictor
 from obstacle_phase.model.train import train_network
 
@@ -55,7 +55,10 @@ def trained(data, tmp_path_factory):
 def test_onnx_matches_torch_within_1e4_deg_on_every_test_trial(trained, data):
     te = from_dataset(data, "test")
     pt = Predictor.load(trained / "model.pt")
-    ox = Predictor.load(trained / "model.onnx")  # dispatches on the suffix
+    ox = load_predictor(trained / "model.onnx")  # the one loader picks onnxruntime by the suffix
+    assert isinstance(load_predictor(trained / "model.pt"), Predictor)
+    with pytest.raises(DataError, match="an ONNX model; expected a torch model.pt here"):
+        Predictor.load(trained / "model.onnx")
     assert isinstance(ox, OnnxPredictor)
     th_t, kn_t = pt.predict(te.ankle_height_mm, te.pre_thigh_deg, te.leg_length_mm, onset_knee_deg=te.onset_knee_deg)
     th_o, kn_o = ox.predict(te.ankle_height_mm, te.pre_thigh_deg, te.leg_length_mm, onset_knee_deg=te.onset_knee_deg)

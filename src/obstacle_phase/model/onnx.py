@@ -32,7 +32,7 @@ a difference above ``tolerance_deg`` (1e-4 deg) is an error and no file is left 
 to a temporary name first and renamed).
 
 :class:`OnnxPredictor` imports NumPy and onnxruntime only (never torch): ``OnnxPredictor.load("model.onnx")``
-or ``Predictor.load("model.onnx")`` (which dispatches on the suffix) give the same ``predict(ankle_height_mm,
+or :func:`load_predictor` (the one loader: ONNX or torch by the suffix) give the same ``predict(ankle_height_mm,
 pre_thigh_deg, leg_length_mm, onset_knee_deg=None) -> (thigh_deg, knee_deg)`` as the torch predictor, with the
 same input checks (:func:`obstacle_phase.model.data.prepare_inputs`). One crossing per call (the controller's
 call) runs on a second onnxruntime ``InferenceSession`` of the same file with the batch axis fixed to 1 and
@@ -104,6 +104,7 @@ def export_onnx(model_path: Path | str, out_path: Path | str, tolerance_deg: flo
         ``model_path`` is not a saved predictor, or the exported graph differs from torch by more than
         ``tolerance_deg`` on the parity batch (nothing is written then).
     """
+    # torch only here, in the export: the rest of the module (the onnxruntime predictor) runs without it
     import torch
 
     from obstacle_phase.config_base import to_dict
@@ -359,10 +360,11 @@ def _check_graph_io(session, shapes: dict, where: str) -> None:
 
 
 def load_predictor(path: Path | str):
-    """``OnnxPredictor`` for a ``.onnx`` file (torch not imported), else the torch ``Predictor``."""
+    """The one model loader: ``OnnxPredictor`` for a ``.onnx`` file (torch not imported), else the torch
+    ``Predictor`` (:meth:`~obstacle_phase.model.predictor.Predictor.load`, which reads model.pt files only)."""
     path = Path(path)
     if path.suffix.lower() == ".onnx":
         return OnnxPredictor.load(path)
-    from obstacle_phase.model.predictor import Predictor
+    from obstacle_phase.model.predictor import Predictor  # torch is imported for a torch model only
 
     return Predictor.load(path)

@@ -100,8 +100,8 @@ class Predictor:
 
     @classmethod
     def load(cls, path: Path | str) -> Predictor:
-        """Read a saved predictor; a ``.onnx`` file gives an :class:`~obstacle_phase.model.onnx.OnnxPredictor`
-        (onnxruntime, same ``predict``).
+        """Read a saved torch predictor (``model.pt``); an ONNX file is loaded by
+        :func:`obstacle_phase.model.onnx.load_predictor`, the one loader that picks torch or onnxruntime.
 
         :class:`DataError` (one line naming the file and the entry) for anything that is not exactly what
         :meth:`save` wrote: unreadable or empty file, a missing or unexpected entry, a checksum that does not
@@ -111,9 +111,8 @@ class Predictor:
         """
         path = Path(path)
         if path.suffix.lower() == ".onnx":
-            from obstacle_phase.model.onnx import OnnxPredictor
-
-            return OnnxPredictor.load(path)
+            raise DataError(f"{path}: an ONNX model; expected a torch model.pt here (load either kind with "
+                            "obstacle_phase.model.onnx.load_predictor)")
         if path.is_dir():
             raise DataError(f"{path}: file: is a folder (expected a model.pt saved by Predictor.save)")
         try:
