@@ -372,6 +372,15 @@ support_transfer_share_of_swing: 0.3
 sim_dt_s: 0.001
 solve:
   enabled: false
+  toe_clearance_min_mm: 20.0
+  clearance_cost_deg2: 4.0
+  lead_offset_changes_mm:
+  - 0.0
+  - 50.0
+  - -50.0
+  - 100.0
+  - -100.0
+  - 150.0
   sole_clearance_min_mm: 20.0
   outside_margin_mm: 10.0
   pelvis_cost_deg2: 1.0
@@ -380,6 +389,8 @@ solve:
   knee_offset_max_deg: 20.0
   pelvis_shift_max_mm: 150.0
   pelvis_min_speed_mps: 0.1
-  grid_step: 4
+  grid_step: 8
   full_grid_tolerance_mm: 2.0
-  max_iterations: 60
+  max_redraws: 5
+  good_enough_cost_deg2: 25.0
+  max_iterations: 40

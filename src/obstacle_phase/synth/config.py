@@ -22,6 +22,17 @@ class SolveConfig:
     enabled: bool = param(
         False, doc="solve each crossing swing for clearance (refusing a trial it cannot clear); off: the drawn "
                    "curves on the planned pelvis, whose feet may pass through the obstacle")
+    toe_clearance_min_mm: float = param(
+        20.0, ge=0.0, le=1000.0,
+        doc="the toe passes at least this far above the obstacle's top (a hard constraint); the drawn "
+            "clearance is the target, its shortfall charged by clearance_cost_deg2")
+    clearance_cost_deg2: float = param(
+        4.0, ge=0.0, le=1e6,
+        doc="cost of each 10 mm the toe falls short of the drawn clearance (squared), in the objective's units")
+    lead_offset_changes_mm: list[float] = param(
+        factory=lambda: [0.0, 50.0, -50.0, 100.0, -100.0, 150.0], ge=-1000.0, le=1000.0, min_items=1, max_items=20,
+        doc="the lead foot lands this much further ahead of the pelvis, tried in turn until both crossing "
+            "swings clear, mm")
     sole_clearance_min_mm: float = param(
         20.0, ge=0.0, le=1000.0,
         doc="the whole sole (heel-toe line) passes at least this far above the obstacle's top, mm")
@@ -49,13 +60,20 @@ class SolveConfig:
         0.1, ge=0.0, le=10.0,
         doc="the pelvis keeps moving forward at least this fast over the swing, m/s")
     grid_step: int = param(
-        4, ge=1, le=100,
+        8, ge=1, le=100,
         doc="the solve evaluates every grid_step-th sample of the simulation grid (checked on all of them)")
     full_grid_tolerance_mm: float = param(
         2.0, ge=0.0, le=100.0,
         doc="on the full grid the toe clearance may fall this much short of the target the coarse solve met, mm")
+    max_redraws: int = param(
+        5, ge=0, le=100,
+        doc="a trial whose crossing the solve cannot clear is refused and drawn again (its own seed keys) up "
+            "to this many times")
+    good_enough_cost_deg2: float = param(
+        25.0, ge=0.0, le=1e6,
+        doc="a start whose solution costs less than this ends the search over starts, deg^2")
     max_iterations: int = param(
-        60, ge=1, le=10000,
+        40, ge=1, le=10000,
         doc="iterations of each SLSQP start")
 
     def __post_init__(self) -> None:

@@ -1,12 +1,13 @@
 """Write a whole synthetic dataset: one MCAP + ground-truth parquet per trial, subjects.csv, manifest.csv.
 
 Layout and manifest columns: docs/ARCHITECTURE.md, "Manifests". Each trial draws from its own generator
-``stage_rng(seed, "synth", subject_id, trial_index)``, so a trial does not depend on the others or on how
-many trials are written.
+``stage_rng(seed, "synth", subject_id, trial_index)`` (a refused draw of the clearance solve: its own redraw
+keys, :func:`clearing_trial`), so a trial does not depend on the others or on how many trials are written.
 """
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable
 from pathlib import Path
 
@@ -16,6 +17,8 @@ from obstacle_phase.rng import stage_rng
 from obstacle_phase.synth.config import SynthConfig
 from obstacle_phase.synth.generator import EVENT_KEYS, generate_trial
 
+log = logging.getLogger(__name__)
+
 MANIFEST_COLUMNS = ("trial_id", "subject", "trial", "path", "truth_path", "obstacle_height_mm",
                     "obstacle_length_mm", "obstacle_distance_mm", *EVENT_KEYS)
 
@@ -23,6 +26,24 @@ MANIFEST_COLUMNS = ("trial_id", "subject", "trial", "path", "truth_path", "obsta
 def trial_name(index: int) -> str:
     """``trial_001`` for index 0."""
     return f"trial_{index + 1:03d}"
+
+
+def clearing_trial(subject, name: str, index: int, cfg: SynthConfig, seed: int):
+    """The trial ``name`` of ``subject``: drawn from ``stage_rng(seed, "synth", subject, index)``; with the
+    clearance solve on, a draw whose crossing cannot clear is refused (one warning line naming it and its
+    obstacle, never written) and the trial is drawn again from ``stage_rng(seed, "synth", subject, index,
+    "redraw", k)``, k = 1 .. ``solve.max_redraws``; the last refusal is raised when every draw is refused."""
+    from obstacle_phase.synth.swing_solve import ClearanceError
+
+    for attempt in range(cfg.solve.max_redraws + 1 if cfg.solve.enabled else 1):
+        keys = (str(subject.id), index) if attempt == 0 else (str(subject.id), index, "redraw", attempt)
+        try:
+            return generate_trial(subject, name, cfg, stage_rng(seed, "synth", *keys))
+        except ClearanceError as err:
+            if attempt == cfg.solve.max_redraws:
+                raise
+            log.warning("%s (refused: drawn again)", err)
+    raise AssertionError("unreachable")
 
 
 def write_synthetic_dataset(out_dir: Path, cfg: SynthConfig, subjects: list, seed: int,
@@ -46,7 +67,7 @@ def write_synthetic_dataset(out_dir: Path, cfg: SynthConfig, subjects: list, see
     rows = []
     for subject, index in it:
         name = trial_name(index)
-        trial = generate_trial(subject, name, cfg, stage_rng(seed, "synth", str(subject.id), index))
+        trial = clearing_trial(subject, name, index, cfg, seed)
         mcap_path = out_dir / str(subject.id) / f"{name}.mcap"
         truth_path = out_dir / str(subject.id) / f"{name}.truth.parquet"
         write_recording(mcap_path, trial.recording)

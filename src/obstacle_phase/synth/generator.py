@@ -233,6 +233,7 @@ Xu's hip minimum; the Kiel subject's marker thigh (this model's convention) reac
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -381,8 +382,13 @@ def _lead_landing_offset_mm(step_mm: float, cfg: SynthConfig, body: _Body,
     return _crossing_step_mm(hi, cfg, body, heel_rise_share)[1]
 
 
-def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body) -> dict:
-    """Draw the trial's obstacle, placements and timing (all random choices of the model happen here)."""
+def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body,
+          lead_offset_change_mm: float = 0.0) -> dict:
+    """Draw the trial's obstacle, placements and timing (all random choices of the model happen here).
+
+    ``lead_offset_change_mm``: the lead foot lands this much further ahead of the pelvis than where both
+    legs reach from the highest pelvis (a free part of the clearance solve: the lead swing earlier on the
+    pelvis's path)."""
     dt = cfg.sim_dt_s
     height = rng.uniform(cfg.obstacle_height_mm_min, cfg.obstacle_height_mm_max)
     length = rng.uniform(cfg.obstacle_length_mm_min, cfg.obstacle_length_mm_max)
@@ -501,13 +507,13 @@ def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body) -> d
         return out, t_prev
 
     # the lead landing place of the pelvis balances both legs' reach (see _lead_landing_offset_mm)
-    swings, t_prev = timing(_lead_landing_offset_mm(a_r1 - a_l1, cfg, body))
+    swings, t_prev = timing(_lead_landing_offset_mm(a_r1 - a_l1, cfg, body) + lead_offset_change_mm)
     t_end_move = _snap(max(t_stop, t_prev) + cfg.settle_s, dt)
     t_total = _snap(t_end_move + cfg.stand_after_s + stand_post, dt)
     return {"height": height, "length": length, "dist": dist, "speed": speed, "x_near": x_near, "x_far": x_far,
                 "a_l1": a_l1, "a_r1": a_r1, "a_l2": a_l2, "a_r2": a_r2, "c_trail": c_trail, "c_lead": c_lead,
                 "t_move": t_move, "t_end_move": t_end_move, "t_total": t_total, "swings": swings,
-                "pelvis_x_of": (tg, px)}
+                "pelvis_x_of": (tg, px), "lead_offset_change_mm": float(lead_offset_change_mm)}
 
 
 def _stance_feet(t: np.ndarray, plan: dict, cfg: SynthConfig, body: _Body) -> dict:
@@ -555,12 +561,16 @@ def _pelvis(t: np.ndarray, plan: dict, feet: dict, cfg: SynthConfig, body: _Body
     # landing state are unchanged
     lead = next(s for s in plan["swings"] if s.kind == "lead")
     x_a, x_b, x_c = px[0], float(np.interp(lead.t_off_s, t, px)), float(np.interp(lead.t_land_s, t, px))
-    if cfg.lead_pelvis_lag_mm > 0 and 1.875 * cfg.lead_pelvis_lag_mm >= x_b - x_a:
-        raise ValueError(f"synth: lead_pelvis_lag_mm {cfg.lead_pelvis_lag_mm:g} would stop the pelvis: expected "
-                         f"below {(x_b - x_a) / 1.875:.0f} mm (the walk to the lead toe-off / 1.875)")
+    lag_mm = cfg.lead_pelvis_lag_mm
+    if lag_mm > 0 and 1.875 * lag_mm >= x_b - x_a:
+        if not plan.get("lead_offset_change_mm"):
+            raise ValueError(f"synth: lead_pelvis_lag_mm {cfg.lead_pelvis_lag_mm:g} would stop the pelvis: expected "
+                             f"below {(x_b - x_a) / 1.875:.0f} mm (the walk to the lead toe-off / 1.875)")
+        # the solve moved the lead swing earlier: the lag shrinks to what keeps the pelvis moving
+        lag_mm = 0.8 * (x_b - x_a) / 1.875
     lag = np.where(t <= lead.t_off_s, _smooth01((px - x_a) / max(x_b - x_a, 1e-9)),
                    1.0 - _smooth01((px - x_b) / max(x_c - x_b, 1e-9)))
-    px = px - cfg.lead_pelvis_lag_mm * lag
+    px = px - lag_mm * lag
 
     # Height: the pelvis rides on one support leg at a time, whose knee follows its stance prescription
     # (stance_knee_min_deg + a loading-response bump after its landing); over the last part of each swing
@@ -1106,9 +1116,33 @@ def _blend_ends(arr: np.ndarray, ts: np.ndarray, i_a: int, i_b: int, b0: tuple, 
 
 
 def simulate(subject, cfg: SynthConfig, rng: np.random.Generator) -> dict:
-    """Noise-free kinematics of one trial on the internal grid (``cfg.sim_dt_s``). See module docstring."""
+    """Noise-free kinematics of one trial on the internal grid (``cfg.sim_dt_s``). See module docstring.
+
+    With the clearance solve on, the lead swing is placed earlier on the pelvis's path by each of
+    ``solve.lead_offset_changes_mm`` in turn until both crossing swings clear (the plan is drawn from a copy
+    of ``rng`` each time, and ``rng`` is left where the successful attempt left it); the last attempt's
+    :class:`~obstacle_phase.synth.swing_solve.ClearanceError` is raised when none does.
+    """
+    if not cfg.solve.enabled:
+        return _simulate_once(subject, cfg, rng, 0.0)
+    from obstacle_phase.synth.swing_solve import ClearanceError
+
+    err = None
+    for change in cfg.solve.lead_offset_changes_mm:
+        trial_rng = copy.deepcopy(rng)
+        try:
+            sim = _simulate_once(subject, cfg, trial_rng, float(change))
+        except ClearanceError as e:
+            err = e
+            continue
+        rng.bit_generator.state = trial_rng.bit_generator.state
+        return sim
+    raise err
+
+
+def _simulate_once(subject, cfg: SynthConfig, rng: np.random.Generator, lead_offset_change_mm: float) -> dict:
     body = _Body.of(subject, cfg)
-    plan = _plan(subject, cfg, rng, body)
+    plan = _plan(subject, cfg, rng, body, lead_offset_change_mm)
     dt = cfg.sim_dt_s
     n = round(plan["t_total"] / dt) + 1
     t = np.arange(n) * dt

@@ -6,8 +6,9 @@ forward path over the swing, its height following the stance leg) are solved wit
 :func:`scipy.optimize.minimize` (SLSQP, warm-started from the drawn curves, deterministic: no random draw
 here) so that
 
-- the toe passes above the obstacle's top by at least the drawn clearance (``SynthTrial.params``
-  ``*_clearance_target_mm``, drawn from the published clearances),
+- the toe passes above the obstacle's top by at least ``solve.toe_clearance_min_mm``, and by the drawn
+  clearance (``SynthTrial.params`` ``*_clearance_target_mm``, drawn from the published clearances) as far as
+  the objective allows: its shortfall is charged by ``solve.clearance_cost_deg2``,
 - the whole sole (heel-toe line) passes above it by ``solve.sole_clearance_min_mm``,
 - toe, heel and malleolus stay outside the obstacle's side-view box by ``solve.outside_margin_mm`` at every
   instant (also while the foot rises in front of it and lands behind it),
@@ -15,7 +16,10 @@ here) so that
 
 while the hip and knee curves stay as close as possible (mean squared difference, deg^2) to the ones the
 drawn gains and timing give (the Xu 2025 curves drawn for that trial), with the pelvis and tilt changes
-charged by their scales (``solve.pelvis_shift_scale_mm``, ``solve.tilt_scale_share``). The solve runs on
+charged by ``solve.pelvis_cost_deg2`` per 50 mm (per ``solve.tilt_scale_share`` of the tilt). Around it,
+:func:`obstacle_phase.synth.generator.simulate` moves the lead swing along the pelvis's path (the lead foot
+landing further ahead of or behind the pelvis, ``solve.lead_offset_changes_mm``, a placement) until both
+swings clear, and :func:`obstacle_phase.synth.dataset.clearing_trial` draws a refused trial again. The solve runs on
 every ``solve.grid_step``-th sample and is checked on the full grid; a swing that cannot clear raises
 :class:`ClearanceError` (one line naming the swing and the obstacle), so the trial is never written.
 """
@@ -103,8 +107,9 @@ def solve_crossing(ctx, sw, cfg):
             dev = (np.mean((np.rad2deg(c.thigh_rad - c.tilt_rad) - ref_hip) ** 2)
                    + np.mean((np.rad2deg(c.knee_rad) - ref_knee) ** 2))
             cost = dev + float(np.sum(x[4:] ** 2)) * sc.pelvis_cost_deg2 \
-                + (x[3] * _SCALES[3] / sc.tilt_scale_share) ** 2 * sc.pelvis_cost_deg2
-            cons = np.array([(min(toe_c, 1e3) - target) / 10.0,
+                + (x[3] * _SCALES[3] / sc.tilt_scale_share) ** 2 * sc.pelvis_cost_deg2 \
+                + sc.clearance_cost_deg2 * (max(target - min(toe_c, 1e3), 0.0) / 10.0) ** 2
+            cons = np.array([(min(toe_c, 1e3) - sc.toe_clearance_min_mm) / 10.0,
                              (min(foot_c, 1e3) - sc.sole_clearance_min_mm) / 10.0,
                              (dist - sc.outside_margin_mm) / 10.0,
                              (float(vx.min()) - sc.pelvis_min_speed_mps * 1000.0) / 100.0])
@@ -118,7 +123,7 @@ def solve_crossing(ctx, sw, cfg):
     best = None
     n_eval = 0
     x_start = np.zeros(6)
-    if np.all(ev(x_start)[1] >= 0):
+    if np.all(ev(x_start)[1] >= 0) and ev(x_start)[0] == 0.0:
         best = x_start
     else:
         # deterministic warm starts: the drawn curves, then the pelvis behind / ahead, the thigh raised
@@ -131,23 +136,24 @@ def solve_crossing(ctx, sw, cfg):
             n_eval += res.nfev
             if np.all(ev(res.x)[1] >= -1e-3) and (best is None or ev(res.x)[0] < ev(best)[0]):
                 best = res.x
-                break
+                if ev(best)[0] < sc.good_enough_cost_deg2:
+                    break
     if best is None:
         raise ClearanceError(
             f"synth: the {sw.kind} foot cannot clear the obstacle (height {box[2]:.0f} mm, "
             f"{box[0]:.0f}-{box[1]:.0f} mm along the walk): no curves within the solve's bounds keep toe, "
-            f"heel and malleolus outside it with the drawn clearance {target:.0f} mm")
+            f"heel and malleolus outside it with the toe {sc.toe_clearance_min_mm:.0f} mm above it")
     p = _parts(best)
     shift = float(np.clip(sw.timing_shift + p.timing_shift_change, -0.2, 0.2))
     full = _crossing_curves(ctx, shift, p.thigh_offset_deg, p.knee_offset_deg, p.tilt_scale,
                             (p.pelvis_shift_mm, p.pelvis_skew_mm))
     toe_c, _ = _clearance(full.heel_xz, full.toe_xz, box)
     dist = foot_box_distance_mm(full.ankle_xz, full.heel_xz, full.toe_xz, box)
-    if toe_c < target - sc.full_grid_tolerance_mm or dist < 0.0:
+    if toe_c < sc.toe_clearance_min_mm - sc.full_grid_tolerance_mm or dist < 0.0:
         raise ClearanceError(
             f"synth: the {sw.kind} foot cannot clear the obstacle (height {box[2]:.0f} mm, "
             f"{box[0]:.0f}-{box[1]:.0f} mm along the walk): on the full grid the toe clears {toe_c:.0f} mm "
-            f"(target {target:.0f}) and the foot comes {dist:.0f} mm from the box")
+            f"(at least {sc.toe_clearance_min_mm:.0f}) and the foot comes {dist:.0f} mm from the box")
     info = {"solve_evaluations": int(len(cache)), "solve_cost_deg2": float(ev(best)[0]),
             "foot_box_distance_mm": dist, **{f"solve_{k}": v for k, v in p.__dict__.items()}}
     return p, full, info
