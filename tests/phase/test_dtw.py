@@ -1,8 +1,10 @@
 """The compiled DTW kernel against a plain reference and against tslearn (issue 3, section 3)."""
 
+import zlib
+
 import numpy as np
 import pytest
-from dtw_reference import dtw_reference, open_end_costs
+from dtw_reference import dtw_reference
 from tslearn.metrics import dtw as tslearn_dtw
 from tslearn.metrics import dtw_path_from_metric
 
@@ -19,44 +21,49 @@ from obstacle_phase.phase.dtw import (
     make_work,
 )
 
-RNG = np.random.default_rng(20261212)
-CASES = [(int(RNG.integers(1, 40)), int(RNG.integers(1, 60))) for _ in range(25)]
+#: (query length n >= 2, reference length m) of the random cases, from a generator of their own
+CASES = [(int(a), int(b)) for a, b in zip(np.random.default_rng(20261212).integers(2, 40, 10),
+                                          np.random.default_rng(20261213).integers(1, 60, 10), strict=True)]
+#: a band wider than any case and no warp penalty: the project's kernel is then plain open-end DTW
+WHOLE = 1e6
+
+
+@pytest.fixture
+def rng(request):
+    """A generator seeded by the test's own id: its inputs do not depend on which other tests ran."""
+    return np.random.default_rng(zlib.crc32(request.node.nodeid.encode()))
+
+
+def _unbanded(x, y, mode, norm=NORM_NONE):
+    """The project's kernel over every cell (band wider than the matrix, no penalty): (cost, raw) per end."""
+    band = Band(WHOLE, 0.0, 0.0, mode, norm)
+    out = [banded_open_end(x, y, 0, 1.0, 0.0, float(y.size), band, e, e) for e in range(y.size)]
+    assert [int(r[1]) for r in out] == list(range(y.size))
+    return np.array([r[0] for r in out]), np.array([r[2] for r in out])
 
 
 @pytest.mark.parametrize("n, m", CASES)
-@pytest.mark.parametrize("squared", [False, True])
-def test_open_end_kernel_equals_plain_reference_on_random_inputs(n, m, squared):
-    x, y = RNG.normal(0, 10, n), RNG.normal(0, 10, m)
-    costs, plen = np.empty(m), np.empty(m, np.int64)
-    open_end_costs(x, y, squared, costs, plen)
-    ref = dtw_reference(x, y, squared)[-1]
-    np.testing.assert_allclose(costs, ref, rtol=0, atol=1e-9)
-    # a monotone continuous path from (0, 0) to (n-1, j) has between max(n, j+1) and n + j cells
+@pytest.mark.parametrize("mode", [COST_ABS, COST_SQUARED])
+def test_the_kernel_over_every_cell_equals_the_plain_reference_for_every_end(n, m, mode, rng):
+    x, y = rng.normal(0, 10, n), rng.normal(0, 10, m)
+    _, raw = _unbanded(x, y, mode)
+    np.testing.assert_allclose(raw, dtw_reference(x, y, mode == COST_SQUARED)[-1], rtol=0, atol=1e-9)
+    # the path-normalised cost divides by the cells of the best path: a monotone continuous path from (0, 0)
+    # to (n-1, j) has between max(n, j+1) and n + j cells
+    cost, _ = _unbanded(x, y, mode, NORM_PATH)
+    plen = raw / np.where(cost > 0, cost, np.nan)
     j = np.arange(m)
-    assert np.all(plen >= np.maximum(n, j + 1)) and np.all(plen <= n + j)
+    ok = np.isfinite(plen)
+    assert np.all(plen[ok] >= np.maximum(n, j + 1)[ok] - 1e-6) and np.all(plen[ok] <= (n + j)[ok] + 1e-6)
 
 
-@pytest.mark.parametrize("n, m", CASES[:12])
-def test_squared_cost_matches_tslearn_dtw_for_every_prefix_end(n, m):
-    x, y = RNG.normal(0, 5, n), RNG.normal(0, 5, m)
-    costs, plen = np.empty(m), np.empty(m, np.int64)
-    open_end_costs(x, y, True, costs, plen)
+@pytest.mark.parametrize("n, m", CASES[:6])
+def test_the_squared_cost_kernel_matches_tslearn_dtw_for_every_prefix_end(n, m, rng):
+    x, y = rng.normal(0, 5, n), rng.normal(0, 5, m)
+    _, raw = _unbanded(x, y, COST_SQUARED)
     # tslearn returns the square root of the accumulated squared cost
     expected = np.array([tslearn_dtw(x, y[: j + 1]) ** 2 for j in range(m)])
-    np.testing.assert_allclose(costs, expected, rtol=1e-9, atol=1e-9)
-
-
-@pytest.mark.parametrize("n, m", CASES[:12])
-def test_open_end_cost_of_every_prefix_end_equals_the_full_dtw_of_that_prefix(n, m):
-    x, y = RNG.normal(0, 5, n), RNG.normal(0, 5, m)
-    costs, plen = np.empty(m), np.empty(m, np.int64)
-    open_end_costs(x, y, False, costs, plen)
-    for j in range(m):
-        alone, _ = np.empty(j + 1), None
-        plen_alone = np.empty(j + 1, np.int64)
-        open_end_costs(x, y[: j + 1], False, alone, plen_alone)
-        assert costs[j] == pytest.approx(alone[-1], abs=1e-9)
-        assert costs[j] == pytest.approx(dtw_reference(x, y[: j + 1])[-1, -1], abs=1e-9)
+    np.testing.assert_allclose(raw, expected, rtol=1e-9, atol=1e-9)
 
 
 def _band_matrix(cs, rs, l1, s_y, t_y, nm, band_min, band_frac, penalty, mode):

@@ -8,7 +8,6 @@ from the repository root of the package they import) write into the copy, never 
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -24,13 +23,9 @@ TRIALS_PER_SUBJECT = 4
 
 
 @pytest.fixture(scope="module")
-def built(tmp_path_factory):
+def built(tmp_path_factory, copy_repo):
     """A copy of the repository in which ``snakemake -c2 fig3 table1`` has run with 4 trials per subject."""
-    root = tmp_path_factory.mktemp("repo")
-    shutil.copy(REPO / "Snakefile", root / "Snakefile")
-    for d in ("workflow", "conf", "src"):
-        shutil.copytree(REPO / d, root / d, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info",
-                                                                             ".snakemake"))
+    root = copy_repo(tmp_path_factory.mktemp("repo"))
     env = dict(os.environ, PYTHONPATH=str(root / "src"))
     cmd = [sys.executable, "-m", "snakemake", "-c2", "fig3", "table1", "--directory", str(root), "-s",
            str(root / "Snakefile"), "--config", f'overrides=["synth.trials_per_subject={TRIALS_PER_SUBJECT}"]']

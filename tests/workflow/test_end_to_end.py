@@ -33,26 +33,13 @@ NOISE_RULES = {"noise_chunk", "noise_sweep", "noise_inset", "headline", "fig6", 
 pytestmark = pytest.mark.slow
 
 
-_SNAPSHOT: list[Path] = []
-
-
-def make_copy(root: Path) -> Path:
-    """A fresh copy of the repository's code, always from one snapshot taken at the first call, so that runs
-    compared with each other run the same code even while the working tree changes."""
-    src = _SNAPSHOT[0] if _SNAPSHOT else REPO
-    root.mkdir(parents=True, exist_ok=True)
-    shutil.copy(src / "Snakefile", root / "Snakefile")
-    for d in ("workflow", "conf", "src"):
-        shutil.copytree(src / d, root / d, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info",
-                                                                            ".snakemake"))
-    return root
-
-
-@pytest.fixture(scope="module", autouse=True)
-def snapshot(tmp_path_factory):
-    _SNAPSHOT[:] = [make_copy(tmp_path_factory.mktemp("snapshot"))]
-    yield
-    _SNAPSHOT.clear()
+@pytest.fixture(scope="module")
+def make_copy(tmp_path_factory, copy_repo):
+    """``make_copy(root)``: a fresh copy of the repository's code, always from one snapshot taken when the
+    module starts, so that runs compared with each other run the same code even while the working tree
+    changes."""
+    snapshot = copy_repo(tmp_path_factory.mktemp("snapshot"))
+    return lambda root: copy_repo(root, snapshot)
 
 
 def smk(root: Path, *args: str, overrides=OVERRIDES) -> list[str]:
@@ -94,7 +81,7 @@ def tables(root: Path) -> dict[str, bytes]:
 
 
 @pytest.fixture(scope="module")
-def reference(tmp_path_factory):
+def reference(tmp_path_factory, make_copy):
     """An uninterrupted ``snakemake -c2 all`` on the quick config, from nothing."""
     root = make_copy(tmp_path_factory.mktemp("reference"))
     t0 = time.perf_counter()
@@ -205,7 +192,7 @@ def test_a_noise_option_reruns_only_the_noise_rules(reference):
     assert planned["noise_chunk"] >= 1 and set(planned) <= NOISE_RULES, planned
 
 
-def test_killed_run_rerun_gives_the_uninterrupted_runs_tables(reference, tmp_path):
+def test_killed_run_rerun_gives_the_uninterrupted_runs_tables(reference, tmp_path, make_copy):
     """SIGKILL while the first noise chunk runs; --unlock, rerun with --rerun-incomplete; every table is
     byte-identical to the uninterrupted run's.
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -24,12 +23,8 @@ EXPERIMENT_RULES = ("rate_sim", "fig_rate", "noise_chunk", "noise_sweep", "noise
 
 
 @pytest.fixture(scope="module")
-def copy(tmp_path_factory):
-    root = tmp_path_factory.mktemp("repo")
-    shutil.copy(REPO / "Snakefile", root / "Snakefile")
-    for d in ("workflow", "conf", "src"):
-        shutil.copytree(REPO / d, root / d, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
-    return root
+def copy(tmp_path_factory, copy_repo):
+    return copy_repo(tmp_path_factory.mktemp("repo"))
 
 
 def dry_run(root: Path, *args: str, overrides=("experiment=quick",)) -> dict[str, int]:

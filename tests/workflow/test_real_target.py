@@ -8,7 +8,6 @@ writer from synthetic cycles, never from the real files.
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -30,14 +29,6 @@ OVERRIDES = ["real.rates_hz=[25.0,100.0]", "real.rate_sigmas_deg=[0.0]", "real.s
 REAL_RULES = {"real_chunk", "real_phase", "real_fig", "real_imu", "real"}
 #: the fixture walk's crossings: right leads at strides 6 and 10, left at 15 (the other leg trails each)
 AWINDA_CROSSINGS = [("right", 6), ("left", 6), ("right", 10), ("left", 10), ("left", 15), ("right", 16)]
-
-
-def make_copy(root: Path) -> Path:
-    shutil.copy(REPO / "Snakefile", root / "Snakefile")
-    for d in ("workflow", "conf", "src"):
-        shutil.copytree(REPO / d, root / d, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info",
-                                                                             ".snakemake", "results"))
-    return root
 
 
 def write_xu_fixture(root: Path) -> pd.DataFrame:
@@ -98,8 +89,8 @@ def planned(proc) -> set[str]:
 
 
 @pytest.fixture(scope="module")
-def fresh(tmp_path_factory):
-    return make_copy(tmp_path_factory.mktemp("fresh"))
+def fresh(tmp_path_factory, copy_repo):
+    return copy_repo(tmp_path_factory.mktemp("fresh"))
 
 
 def test_all_without_datasets_plans_no_real_rule_and_real_says_what_to_fetch(fresh):
@@ -112,8 +103,8 @@ def test_all_without_datasets_plans_no_real_rule_and_real_says_what_to_fetch(fre
     assert "obstacle-phase datasets fetch xu2025-cross-obstacle" in proc.stdout + proc.stderr
 
 
-def test_all_with_datasets_includes_the_real_rules_unless_switched_off(tmp_path):
-    root = make_copy(tmp_path)
+def test_all_with_datasets_includes_the_real_rules_unless_switched_off(tmp_path, copy_repo):
+    root = copy_repo(tmp_path)
     write_xu_fixture(root)
     with_data = planned(smk(root, "-n", "all"))
     assert {"real_chunk", "real_phase", "real_fig"} <= with_data
@@ -121,8 +112,8 @@ def test_all_with_datasets_includes_the_real_rules_unless_switched_off(tmp_path)
     assert off.returncode == 0 and not planned(off) & REAL_RULES
 
 
-def test_real_target_builds_table_and_figure_on_fixture_workbooks(tmp_path):
-    root = make_copy(tmp_path)
+def test_real_target_builds_table_and_figure_on_fixture_workbooks(tmp_path, copy_repo):
+    root = copy_repo(tmp_path)
     write_xu_fixture(root)
     write_awinda_fixture(root)
     # the realism rule (helper realism's) is part of `real` when present; this test is about the real_* rules

@@ -10,7 +10,6 @@ from __future__ import annotations
 import ast
 import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -103,13 +102,9 @@ def test_wildcards_are_required_and_checked():
 
 
 @pytest.fixture(scope="module")
-def copy(tmp_path_factory):
+def copy(tmp_path_factory, copy_repo):
     """A copy of the repository with one synthetic trial per subject and its angles, written standalone."""
-    root = tmp_path_factory.mktemp("repo")
-    shutil.copy(REPO / "Snakefile", root / "Snakefile")
-    for d in ("workflow", "conf", "src"):
-        shutil.copytree(REPO / d, root / d, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info",
-                                                                             ".snakemake", "results"))
+    root = copy_repo(tmp_path_factory.mktemp("repo"))
     env = dict(os.environ, PYTHONPATH=str(root / "src"))
     for args in (["synthesize.py", "synth.trials_per_subject=1"], ["angles.py"]):
         proc = _run(root, env, *args)
