@@ -73,6 +73,23 @@ def test_angle_table_reports_mean_and_spread_beside_the_paper(predictions):
     assert 0 < knee.nrmse_pct_mean < 25 and knee.r_mean > 0.9  # toy trajectories are learnable
 
 
+def test_angle_table_puts_the_training_mean_trajectory_beside_the_network(predictions):
+    from obstacle_phase.errors import DataError
+    from obstacle_phase.model.stages import trajectory_metrics
+
+    pred, _, _ = predictions
+    mean = {"thigh": pred["thigh_true_deg"].mean(axis=0), "knee": pred["knee_true_deg"].mean(axis=0)}
+    table, _ = angle_accuracy(pred, PaperConfig(), mean)
+    knee = table.set_index("joint").loc["knee"]
+    m = trajectory_metrics(np.broadcast_to(mean["knee"], pred["knee_true_deg"].shape), pred["knee_true_deg"])
+    assert knee.mean_nrmse_pct == pytest.approx(m["nrmse_pct"]) and knee.mean_r == pytest.approx(m["r"])
+    assert knee.true_peak_sd_deg == pytest.approx(np.std(pred["knee_true_deg"].max(axis=1), ddof=1))
+    assert knee.pred_peak_sd_deg == pytest.approx(np.mean([np.std(p.max(axis=1), ddof=1)
+                                                           for p in pred["knee_pred_deg"]]))
+    with pytest.raises(DataError, match="training-mean thigh trajectory"):
+        angle_accuracy(pred, PaperConfig(), {"thigh": mean["thigh"][:-1], "knee": mean["knee"]})
+
+
 def test_fig5_and_ga_history_are_drawn(predictions, tmp_path):
     from obstacle_phase.figures.fig5 import plot_fig5
     from obstacle_phase.figures.ga_history import plot_ga_history

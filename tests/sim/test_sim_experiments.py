@@ -95,7 +95,8 @@ def test_inset_is_the_worst_match_at_the_inset_level(sim_inputs, sweep):
 
 def _tables(rate_acc=1.0, rmse_lo=0.010, rmse_hi=0.020):
     angle = pd.DataFrame({"joint": ["knee", "thigh", "knee", "thigh"], "model_seed": [0, 0, 1, 1],
-                          "nrmse_pct": [6.0, 9.0, 6.5, 9.5], "r": [0.99, 0.96, 0.98, 0.95]})
+                          "nrmse_pct": [6.0, 9.0, 6.5, 9.5], "r": [0.99, 0.96, 0.98, 0.95],
+                          "mean_nrmse_pct": [7.0, 10.0, 7.0, 10.0], "mean_r": [0.97, 0.94, 0.97, 0.94]})
     rate = pd.DataFrame({"rate_hz": [25.0, 150.0], "method": "estimator", "accuracy": [rate_acc, 1.0],
                          "accuracy_sd": 0.0, "latency_mode": "fixed", "n_skipped": 0})
     rows = []
@@ -123,10 +124,28 @@ def test_headline_states_each_claim_its_verdict_source_and_skipped_trials():
     assert "A/2 (skipped: x)" in by["trials used"]["detail"]
 
 
+def test_a_prediction_row_holds_only_when_the_network_also_beats_the_training_mean_trajectory():
+    angle, rate, sweep, trials = _tables()
+    # the network as good as the paper on the knee (6.25 % <= 6.78 %) but no better than the mean curve
+    angle["mean_nrmse_pct"] = [6.0, 10.0, 6.0, 10.0]
+    t = headline_table(angle, rate, sweep, trials, paper_cfg=PaperConfig(), rate_cfg=RateConfig(),
+                       noise_cfg=NoiseConfig())
+    by = {c.split(" (")[0]: r for c, r in zip(t.claim, t.to_dict("records"))}
+    knee = by["knee angle normalised RMSE"]
+    assert knee["baseline_value"] == pytest.approx(6.0) and not knee["holds"]
+    assert "does NOT beat" in knee["detail"]
+    assert by["knee angle Pearson r"]["baseline_value"] == pytest.approx(0.97) and by["knee angle Pearson r"]["holds"]
+    # without the baseline in the table no prediction row can hold
+    t = headline_table(angle.drop(columns=["mean_nrmse_pct", "mean_r"]), rate, sweep, trials,
+                       paper_cfg=PaperConfig(), rate_cfg=RateConfig(), noise_cfg=NoiseConfig())
+    assert not t[t.claim.str.contains("angle")]["holds"].any()
+    assert np.isnan(t.loc[t.claim.str.startswith("phase accuracy"), "baseline_value"]).all()
+
+
 def test_headline_reads_the_evaluate_rules_per_joint_table():
     angle = pd.DataFrame({"joint": ["knee", "thigh"], "nrmse_pct_mean": [6.0, 8.0], "nrmse_pct_sd": [0.5, 0.2],
                           "r_mean": [0.99, 0.97], "r_sd": [0.001, 0.002], "r2_mean": [0.98, 0.94],
-                          "n_seeds": [3, 3]})
+                          "n_seeds": [3, 3], "mean_nrmse_pct": [7.0, 9.0], "mean_r": [0.97, 0.95]})
     _, rate, sweep, trials = _tables()
     t = headline_table(angle, rate, sweep, trials, paper_cfg=PaperConfig(), rate_cfg=RateConfig(),
                        noise_cfg=NoiseConfig())

@@ -104,6 +104,7 @@ rule predict:
 rule evaluate:
     input:
         predictions=P.PREDICTIONS,
+        dataset=P.DATASET,
     output:
         csv=report(
             P.ANGLE_TABLE, caption="../report/angle_accuracy.rst", category="Tables"

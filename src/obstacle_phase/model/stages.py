@@ -105,11 +105,16 @@ def trajectory_metrics(pred_deg: np.ndarray, true_deg: np.ndarray) -> dict[str, 
             "r": float(np.mean(r)), "r2": float(np.mean(r ** 2))}
 
 
-def angle_accuracy(pred: dict[str, np.ndarray], paper_cfg) -> tuple[pd.DataFrame, pd.DataFrame]:
+def angle_accuracy(pred: dict[str, np.ndarray], paper_cfg,
+                   train_mean_deg: dict[str, np.ndarray] | None = None) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(table, per_seed): per joint, mean and spread (sample SD over seeds) of each metric beside the paper.
 
     The spread is 0 with one seed. Columns of the table: ``joint, nrmse_pct_mean, nrmse_pct_sd, rmse_deg_mean,
-    rmse_deg_sd, r_mean, r_sd, r2_mean, r2_sd, paper_nrmse_pct, paper_r, n_test_trials, n_seeds``.
+    rmse_deg_sd, r_mean, r_sd, r2_mean, r2_sd, paper_nrmse_pct, paper_r, n_test_trials, n_seeds``, and the
+    spread of the trials' peaks, ``pred_peak_sd_deg`` (predicted, mean over seeds) and ``true_peak_sd_deg``.
+    With ``train_mean_deg`` (per joint the mean trajectory of the training trials, the baseline every
+    prediction must beat: it predicts the same curve for every trial) also ``mean_nrmse_pct``,
+    ``mean_rmse_deg`` and ``mean_r``: the same metrics of that curve on the test trials.
     """
     seeds = pred["model_seeds"]
     per_seed = []
@@ -129,6 +134,17 @@ def angle_accuracy(pred: dict[str, np.ndarray], paper_cfg) -> tuple[pd.DataFrame
             row[f"{k}_sd"] = float(v.std(ddof=1)) if v.size > 1 else 0.0
         row.update(paper_nrmse_pct=paper[joint][0], paper_r=paper[joint][1],
                    n_test_trials=int(pred["thigh_true_deg"].shape[0]), n_seeds=len(seeds))
+        true = pred[f"{joint}_true_deg"]
+        row["pred_peak_sd_deg"] = float(np.mean([np.std(p.max(axis=1), ddof=1) if len(p) > 1 else 0.0
+                                                 for p in pred[f"{joint}_pred_deg"]]))
+        row["true_peak_sd_deg"] = float(np.std(true.max(axis=1), ddof=1)) if len(true) > 1 else 0.0
+        if train_mean_deg is not None:
+            mean = np.asarray(train_mean_deg[joint], dtype=float)
+            if mean.shape != true.shape[1:]:
+                raise DataError(f"training-mean {joint} trajectory: expected {true.shape[1]} samples (the "
+                                f"predictions'), got {mean.shape}")
+            m = trajectory_metrics(np.broadcast_to(mean, true.shape), true)
+            row.update(mean_nrmse_pct=m["nrmse_pct"], mean_rmse_deg=m["rmse_deg"], mean_r=m["r"])
         rows.append(row)
     return pd.DataFrame(rows), per
 

@@ -7,7 +7,9 @@ spread over seeds (sample SD over model seeds for the angles and rates, over noi
 the claim holds, the data source (synthetic or raw) and the trials the run skipped.
 
 "Holds" means at least as good as the paper: an error at most the paper's, a correlation or accuracy at least
-the paper's; the two noise claims are tested as stated (see :func:`noise_claims`).
+the paper's; the two noise claims are tested as stated (see :func:`noise_claims`). A prediction row (the angle
+claims) carries the training trials' mean trajectory beside the network (``baseline_value``) and holds only
+when the network also beats it: a curve that is the same for every trial says nothing about the method.
 
 On real crossings (:func:`real_claims`, when the real-data tables exist): beside each phase claim, the same
 claim measured on the Xu 2025 crossings (``real_phase.csv``: the paper's estimator and the new ``tracker`` when
@@ -24,7 +26,8 @@ import pandas as pd
 from obstacle_phase.errors import DataError
 from obstacle_phase.sim.experiments import summarise_noise
 
-COLUMNS = ["claim", "paper_value", "project_value", "project_sd", "unit", "holds", "source", "detail"]
+COLUMNS = ["claim", "paper_value", "project_value", "project_sd", "baseline_value", "unit", "holds", "source",
+           "detail"]
 
 
 def _sd(x) -> float:
@@ -69,9 +72,26 @@ def angle_claims(angle_acc: pd.DataFrame, paper_cfg, path: str = "angle_accuracy
             ("thigh", "r", paper_cfg.thigh_r, "thigh angle Pearson r", "r", True)]
     for joint, key, paper, claim, unit, higher_better in spec:
         v, sd, n, r2 = stat(joint, key)
+        holds = bool(v >= paper if higher_better else v <= paper)
+        detail = f"test trials, mean over {n} model seed(s){r2 if key == 'r' else ''}"
+        base = np.nan
+        g = angle_acc[angle_acc["joint"] == joint]
+        if f"mean_{key}" in g.columns:
+            # the training trials' mean trajectory predicts the same curve for every trial: a prediction
+            # holds only when it also beats that
+            base = float(g.iloc[0][f"mean_{key}"])
+            beats = bool(v > base if higher_better else v < base)
+            holds = holds and beats
+            detail += (f"; training-mean trajectory {base:.4g}: the network "
+                       f"{'beats' if beats else 'does NOT beat'} it")
+            if "pred_peak_sd_deg" in g.columns and key == "nrmse_pct":
+                detail += (f"; SD of the {joint} peaks predicted {float(g.iloc[0]['pred_peak_sd_deg']):.3g} deg, "
+                           f"true {float(g.iloc[0]['true_peak_sd_deg']):.3g}")
+        else:
+            detail += "; no training-mean baseline in the table (cannot say the network beats it)"
+            holds = False
         rows.append({"claim": claim, "paper_value": paper, "project_value": v, "project_sd": sd,
-                     "unit": unit, "holds": bool(v >= paper if higher_better else v <= paper),
-                     "detail": f"test trials, mean over {n} model seed(s){r2 if key == 'r' else ''}"})
+                     "baseline_value": base, "unit": unit, "holds": holds, "detail": detail})
     return rows
 
 
