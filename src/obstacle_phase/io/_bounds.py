@@ -75,10 +75,10 @@ def check_last_row_not_cut(path, previous: list[list[str]], last: list[str], las
     for j, cell in enumerate(last):
         if not cell.strip():
             continue
-        formats = {number_format(row[j]) if j < len(row) else None for row in previous}
-        if len(formats) != 1 or None in formats:
+        want = number_format(previous[-1][j]) if j < len(previous[-1]) else None
+        if want is None or any(j >= len(row) or number_format(row[j]) != want for row in reversed(previous)):
             continue  # a text column, or one without a fixed format: nothing to compare
-        want, got = formats.pop(), number_format(cell)
+        got = number_format(cell)
         if got != want:
             name = columns[j] if columns and j < len(columns) else f"{j + 1}"
             digits = f"{want[1]} decimal(s)" if want[0] else "no decimal point"
@@ -127,9 +127,10 @@ def check_orientations(path, quat_wxyz: np.ndarray, t_s: np.ndarray, acc_mps2: n
                                      f"{run} samples ({run / rate_hz:.2g} s) from here while the accelerometer "
                                      "moves; expected a changing orientation (a stuck sensor repeats one; at most "
                                      f"{QUAT_STUCK_MAX_S:g} s)")
-    rot = Rotation.from_quat(q[:, [1, 2, 3, 0]])
     dt = np.diff(np.asarray(t_s, dtype=float))
-    rate = (rot[:-1].inv() * rot[1:]).magnitude() / np.where(dt > 0, dt, np.nan)
+    # the angle between consecutive unit quaternions: 2 arccos |q_i . q_i+1| (either sign is the same rotation)
+    dot = np.minimum(np.abs(np.einsum("ij,ij->i", q[:-1], q[1:])), 1.0)
+    rate = 2.0 * np.arccos(dot) / np.where(dt > 0, dt, np.nan)
     fast = ~(rate <= MAX_ORIENTATION_RATE_RADPS)
     if fast.any():
         k = int(np.flatnonzero(fast)[0]) + 1
@@ -150,7 +151,7 @@ def check_orientations(path, quat_wxyz: np.ndarray, t_s: np.ndarray, acc_mps2: n
     var = np.maximum((c2[w:] - c2[:-w]) / w - mean * mean, 0.0)
     i = int(np.argmin(np.sqrt(var).sum(axis=1)))
     g = mean[i]
-    up = rot[i:i + w].inv().apply([0.0, 0.0, 1.0]).mean(axis=0)
+    up = Rotation.from_quat(q[i:i + w, [1, 2, 3, 0]]).inv().apply([0.0, 0.0, 1.0]).mean(axis=0)
     if np.linalg.norm(g) < 1e-6 or np.linalg.norm(up) < 1e-6:
         return
     ang = float(np.degrees(np.arccos(np.clip(np.dot(g, up) / np.linalg.norm(g) / np.linalg.norm(up), -1, 1))))
