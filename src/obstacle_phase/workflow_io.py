@@ -36,7 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from obstacle_phase.config_base import from_dict
-from obstacle_phase.errors import ConfigError, UserFacingError
+from obstacle_phase.errors import ConfigError, DataError, UserFacingError
 from obstacle_phase.paths import REPO_ROOT
 
 log = logging.getLogger("obstacle_phase")

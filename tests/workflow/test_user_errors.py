@@ -23,13 +23,8 @@ REPO = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
-def fresh(tmp_path_factory):
-    root = tmp_path_factory.mktemp("fresh")
-    shutil.copy(REPO / "Snakefile", root / "Snakefile")
-    for d in ("workflow", "conf", "src"):
-        shutil.copytree(REPO / d, root / d, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info",
-                                                                             ".snakemake", "results"))
-    return root
+def fresh(tmp_path_factory, copy_repo):
+    return copy_repo(tmp_path_factory.mktemp("fresh"))
 
 
 def smk(root: Path, *args: str) -> subprocess.CompletedProcess:
