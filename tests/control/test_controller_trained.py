@@ -110,18 +110,23 @@ def test_the_trained_onnx_network_enters_each_crossing_commands_its_prediction_a
         after = in_trial & (t > last)
         assert np.all(np.isin(states[after], ("stance", "level_swing")))
         # set points: the network's knee at the reported progress (within one sample of the prediction's
-        # grid), on every valid step of the crossing
+        # grid), on every valid step of the crossing; the command follows it through the output stage (clamped
+        # to the knee range, at most max_knee_rate_deg_s: it catches up with the target within 0.1 s of entry)
         _, knee_ref = pred.predictions[i]
         steps = [j for j in np.flatnonzero(crossing & inside) if cmds[j].valid and cmds[j].progress > 0]
         assert len(steps) > 0.5 * RATE_HZ * (tr["end_t_s"] - tr["onset_t_s"])
         m = knee_ref.size
+        cfg = ControllerConfig()
         for j in steps:
             x = cmds[j].progress * (m - 1)
             near = knee_ref[max(0, math.floor(x) - 1):min(m, math.ceil(x) + 2)]
-            assert near.min() - 1e-6 <= knee[j] <= near.max() + 1e-6, (j, cmds[j].progress, knee[j], near)
-        # the set point never jumps: at most 12 deg between 150 Hz samples (1800 deg/s, above the swing
-        # knee's real peak rates of 300-440 deg/s by a factor of 4)
-        assert np.max(np.abs(np.diff(knee[steps]))) < 12.0
+            target = cmds[j].knee_target_deg
+            assert near.min() - 1e-6 <= target <= near.max() + 1e-6, (j, cmds[j].progress, target, near)
+            if t[j] > t[steps[0]] + 0.1:
+                assert abs(knee[j] - min(max(target, cfg.knee_min_deg), cfg.knee_max_deg)) < 5.0, (j, knee[j], target)
+        # the command never jumps: at most max_knee_rate_deg_s (800 deg/s, above the swing knee's real peak
+        # rates of 300-440 deg/s by a factor of 2)
+        assert np.max(np.abs(np.diff(knee[steps]))) <= cfg.max_knee_rate_deg_s / RATE_HZ + 1e-9
     assert math.isfinite(float(knee[-1]))
 
 

@@ -214,3 +214,16 @@ def test_one_bad_time_in_a_clean_stream_is_one_rejected_sample_never_a_new_strea
         assert acts[20] == REJECT and acts.count(REJECT) == 1
     else:
         assert acts.count(REJECT) <= int(bad_dt * 150) + 1 and acts[-5:] == [ACCEPT] * 5
+
+
+def test_a_method_fed_checked_samples_takes_them_as_they_come_and_refuses_nothing_else():
+    """The controller checks samples with its own gate and feeds a method only those it accepted."""
+    from obstacle_phase.phase.stream import feed_checked
+
+    e = feed_checked(B.PhasePortraitEstimator(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE,
+                                              mean_swing_duration_s=PROF.duration_s))
+    t, y, _ = P.stream(PROF)
+    out = _feed(e, t, y)
+    assert all(o.valid for o in out) and out[-1].progress > 0.9
+    with pytest.raises(TypeError, match="no sample gate"):
+        feed_checked(object())

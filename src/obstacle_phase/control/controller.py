@@ -38,7 +38,7 @@ The safety contract (``docs/control.md``), enforced in one place, the output sta
   included, is a ramp. A step whose sample carries no usable time holds the command.
 - One sample gate and one clock (:class:`~obstacle_phase.phase.stream.SampleGate` on ``phase``'s fields),
   shared with the progress methods: the controller checks each sample once and feeds the methods only the
-  samples it accepted (their own gates are set to accept every one of those). A bad timestamp (non-finite,
+  samples it accepted (they take them as checked: :func:`~obstacle_phase.phase.stream.feed_checked`). A bad timestamp (non-finite,
   repeated, earlier, far ahead) is one rejected sample, never a new clock: the command is held and the FSM's
   timers do not move. A clock that restarted (or jumped and went on) is found by the gate and starts a new
   stream: the sample histories and the sound ankle's lift tracking of the old clock are dropped, level
@@ -70,7 +70,6 @@ predictor and builds and primes the estimator (``Command.entry_us`` reports that
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 from typing import NamedTuple
@@ -79,7 +78,7 @@ import numpy as np
 
 from obstacle_phase.control.config import ControllerConfig, trigger_set
 from obstacle_phase.phase.baselines import PhasePortraitEstimator
-from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate
+from obstacle_phase.phase.stream import NEW_STREAM, REJECT, SampleGate, feed_checked
 
 STANCE, LEVEL_SWING, CROSSING, FAULT = "stance", "level_swing", "crossing", "fault"
 STATES = (STANCE, LEVEL_SWING, CROSSING, FAULT)
@@ -119,9 +118,14 @@ class Command(NamedTuple):
     entry_us: float = 0.0
     #: sound ankle height above its tracked ground level, mm (nan when not given)
     ankle_rise_mm: float = math.nan
+    #: the state's own set point, deg: what the output stage moves the command towards (it may be outside the
+    #: knee range or not finite; knee_set_point_deg never is)
+    knee_target_deg: float = math.nan
 
 
 _new_command = tuple.__new__
+_NEG_INF, _NAN = -math.inf, math.nan
+_isfinite = math.isfinite
 _NO_MATCH = (-1, 0.0, (0.0, 1.0, 0.0))
 
 
@@ -165,10 +169,12 @@ def _make_crossing_estimator(thigh_ref, knee_ref, phase_cfg):
     except ImportError:
         make_estimator = None
     if make_estimator is not None:
-        return make_estimator(reference_thigh_deg=thigh_ref, reference_knee_deg=knee_ref, config=phase_cfg)
-    from obstacle_phase.phase import PhaseEstimator
+        est = make_estimator(reference_thigh_deg=thigh_ref, reference_knee_deg=knee_ref, config=phase_cfg)
+    else:
+        from obstacle_phase.phase import PhaseEstimator
 
-    return PhaseEstimator(reference_thigh_deg=thigh_ref, reference_knee_deg=knee_ref, config=phase_cfg)
+        est = PhaseEstimator(reference_thigh_deg=thigh_ref, reference_knee_deg=knee_ref, config=phase_cfg)
+    return feed_checked(est)  # the controller's gate checks its samples
 
 
 class CrossingController:
@@ -203,20 +209,19 @@ class CrossingController:
         self._max_dropout = float(c.max_crossing_dropout_s)
         self._fault_hold = float(c.fault_hold_s)
         self._max_abs_ankle = float(c.max_abs_ankle_mm)
-        # the one sample gate: the progress methods get only the samples it accepted, so their own gates (the
-        # same SampleGate) accept every one of them: no forward gap they would call a jump, no confirmation
+        # the one sample gate: the progress methods get only the samples it accepted (and are reset when it
+        # starts a new stream), so they take them as checked (stream.feed_checked): one gate, one clock
         self._gate = SampleGate.from_config(c.phase)
-        self._est_phase = dataclasses.replace(c.phase, max_forward_gap_s=1e6, timing_confirm_samples=1)
         self._level_knee = np.asarray(c.level_knee_deg, float)
-        self._level = PhasePortraitEstimator(reference_thigh_deg=np.asarray(c.level_thigh_deg, float),
-                                             reference_knee_deg=self._level_knee,
-                                             mean_swing_duration_s=c.level_swing_s, config=self._est_phase)
+        self._level = feed_checked(PhasePortraitEstimator(reference_thigh_deg=np.asarray(c.level_thigh_deg, float),
+                                                          reference_knee_deg=self._level_knee,
+                                                          mean_swing_duration_s=c.level_swing_s, config=c.phase))
         # history long enough for a slow crossing's lead lift + the pre-angle window, at up to 1 kHz
         self._thigh = _Ring(4096)
         self._ankle = _Ring(4096)
         # compile (or load) the estimator's kernels now, not at the first crossing
         ref = np.concatenate([np.linspace(-10.0, 50.0, 60), np.linspace(50.0, 30.0, 40)])
-        _make_crossing_estimator(ref, ref, self._est_phase)
+        _make_crossing_estimator(ref, ref, c.phase)
         self.reset()
 
     # ------------------------------------------------------------------------------------------ state
@@ -291,7 +296,11 @@ class CrossingController:
         if action == NEW_STREAM:
             return self._new_stream(t, v, ankle_height_mm, crossing_flag, why)
         self._thigh.append(t, v)
-        self._on_time(t, ankle_height_mm, crossing_flag)
+        self._track_ankle(t, ankle_height_mm)
+        if crossing_flag and self._flag_trigger:
+            self._on_flag(t)
+        if self._armed or self._flag_pending:
+            self._update_arming(t)
         state = self.state
         if state == FAULT:
             return self._fault_step(t, t - prev_ok)
@@ -300,7 +309,7 @@ class CrossingController:
         return self._level_step(t, v)
 
     def _on_time(self, t: float, ankle_height_mm, crossing_flag) -> None:
-        self._track_ankle(t, _finite_or(ankle_height_mm, math.nan))
+        self._track_ankle(t, ankle_height_mm)
         if crossing_flag and self._flag_trigger:
             self._on_flag(t)
         self._update_arming(t)
@@ -336,6 +345,10 @@ class CrossingController:
         the landing is where it became still, the new ground level the height there (a ZUPT-levelled IMU
         height may settle a few cm off the level it left)."""
         c = self.config
+        try:
+            h = float(h)
+        except (TypeError, ValueError, OverflowError):
+            return
         if not abs(h) <= self._max_abs_ankle:  # non-finite or implausible: not seen
             return
         self._ankle.append(t, h)
@@ -508,7 +521,7 @@ class CrossingController:
             return self._enter_fault(t, f"predictor refused its inputs: {' '.join(str(exc).split())}",
                                      entry_us=(time.perf_counter_ns() - t_start) / 1e3)
         try:
-            est = _make_crossing_estimator(thigh_ref, knee_ref, self._est_phase)
+            est = _make_crossing_estimator(thigh_ref, knee_ref, c.phase)
         except Exception as exc:  # noqa: BLE001 - a reference the estimator will not take
             return self._enter_fault(t, f"crossing estimator not built: {' '.join(str(exc).split())}",
                                      entry_us=(time.perf_counter_ns() - t_start) / 1e3)
@@ -604,7 +617,7 @@ class CrossingController:
         the last command (nothing when the clock did not move)."""
         out = self._out
         target = self._set_point
-        if not math.isfinite(target):
+        if not _isfinite(target):
             target = out
         elif target < self._knee_min:
             target = self._knee_min
@@ -628,10 +641,10 @@ class CrossingController:
         # time (measured: docs/control_measurements.md)
         m = self._match if entered or self.state == CROSSING else _NO_MATCH
         armed = self._armed
-        return _new_command(Command, (t if t > -math.inf else math.nan, self.state, out, self._progress, valid,
+        return _new_command(Command, (t if t > _NEG_INF else _NAN, self.state, out, self._progress, valid,
                                       reason, armed != "", armed or (self._armed_was if entered else ""),
                                       self._crossing_index, self._swing_count, m[0], m[1], m[2], entered,
-                                      entry_us, self._rise))
+                                      entry_us, self._rise, self._set_point))
 
 
 def _finite_or(x, default: float) -> float:

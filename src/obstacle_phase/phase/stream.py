@@ -157,6 +157,33 @@ class SampleGate:
             self._clear_candidates()
 
 
+class CheckedSamples:
+    """The gate of a method whose caller has checked every sample with its own :class:`SampleGate` (the crossing
+    controller): the caller feeds it only the samples that gate accepted (floats, times increasing) and resets
+    it when that gate starts a new stream, so every sample is accepted as it comes and one gate decides for
+    both. Set with :func:`feed_checked`."""
+
+    __slots__ = ()
+
+    def reset(self) -> None:
+        pass
+
+    def check(self, t_s: float, thigh_deg: float) -> tuple[float, float, int, str]:
+        return t_s, thigh_deg, ACCEPT, ""
+
+
+_CHECKED = CheckedSamples()
+
+
+def feed_checked(method):
+    """``method`` (a progress method with a sample gate: every method of :mod:`obstacle_phase.phase`) from now
+    on takes its samples as checked by its caller's gate (:class:`CheckedSamples`); returns it."""
+    if not isinstance(getattr(method, "_gate", None), SampleGate | CheckedSamples):
+        raise TypeError(f"feed_checked: {type(method).__name__} has no sample gate")
+    method._gate = _CHECKED
+    return method
+
+
 class SwingBuffer:
     """The raw samples of the current swing (times s, angles deg) in two preallocated arrays, shared by the paper's
     estimator and the tracker. ``t[:k]``, ``v[:k]`` hold the samples since the swing's first one (``start``);
