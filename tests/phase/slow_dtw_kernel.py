@@ -15,10 +15,10 @@ from obstacle_phase.phase.dtw import (
     COST_SEGMENT,
     COST_SQUARED,
     NO_MATCH,
+    _best_end,
     band_centre,
     band_geometry,
     band_next,
-    best_end,
     fill_segments,
 )
 
@@ -71,7 +71,7 @@ def slow_lanes(cs, rs, l1, s_y, t_y, n_lanes, n_matched, band, end_lo, end_hi, a
             for j in range(hi + 1, nhi + 1):
                 rows[p, 0, j], plen[p, 0, j] = np.inf, 0
             lo, hi = nlo, nhi
-    one = best_end(cs, rs, s_y[0], t_y[0], rows, plen, (n_rows - 1) & 1, 0, max(end_lo, plo), min(end_hi, phi),
+    one = _best_end(cs, rs, s_y[0], t_y[0], rows, plen, (n_rows - 1) & 1, 0, max(end_lo, plo), min(end_hi, phi),
                    cost_mode, norm)
     res[0, 0], res[0, 1], res[0, 2], res[0, 3] = one.cost, one.end, one.raw, one.frac
     return one

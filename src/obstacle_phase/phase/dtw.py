@@ -198,37 +198,50 @@ def fill_segments(rs, s_y, t_y, j_max, segment, seg, lane):
         fa = fb
 
 
-@nb.njit(cache=True, nogil=True)
-def best_end(cs, rs, s_y, t_y, rows, plen, p, lane, a, b, cost_mode, norm):
-    """The best admissible end ``a .. b`` of the last row (``rows[p, lane]``) as a :class:`PassResult`."""
-    n_rows = cs.shape[0]
-    m_cols = rs.shape[0]
-    best_norm = np.inf
-    best = -1
-    best_raw = np.inf
-    for j in range(a, b + 1):
-        raw = rows[p, lane, j]
-        if norm == NORM_PATH:
-            v = raw / plen[p, lane, j]
-        elif norm == NORM_SUM:
-            v = raw / (n_rows + j + 1)
-        else:
-            v = raw
-        if v < best_norm:
-            best_norm = v
-            best = j
-            best_raw = raw
-    frac = 0.0
-    if cost_mode == COST_SEGMENT and 0 <= best < m_cols - 1:
-        ya = s_y * (rs[best] - t_y)
-        yb = s_y * (rs[best + 1] - t_y)
-        if yb != ya:
-            frac = (cs[n_rows - 1] - ya) / (yb - ya)
-            if frac < 0.0:
-                frac = 0.0
-            elif frac > 1.0:
-                frac = 1.0
-    return PassResult(best_norm, best, best_raw, frac)
+def _make_best_end(lane_innermost: bool):
+    """The best admissible end ``a .. b`` of the last row (row buffer ``p``, lane ``lane``) as a
+    :class:`PassResult`, compiled for one buffer layout: ``rows[p, lane, j]`` (the 4-lane kernel's) or, with
+    ``lane_innermost``, ``rows[p, j + 1, lane]`` (the lane-parallel kernel's: column -1 first, lanes innermost).
+    One body, two compiled functions (``lane_innermost`` is a compile-time constant of each)."""
+
+    @nb.njit(cache=True, nogil=True)
+    def best_end(cs, rs, s_y, t_y, rows, plen, p, lane, a, b, cost_mode, norm):
+        n_rows = cs.shape[0]
+        m_cols = rs.shape[0]
+        best_norm = np.inf
+        best = -1
+        best_raw = np.inf
+        for j in range(a, b + 1):
+            raw = rows[p, j + 1, lane] if lane_innermost else rows[p, lane, j]
+            if norm == NORM_PATH:
+                v = raw / (plen[p, j + 1, lane] if lane_innermost else plen[p, lane, j])
+            elif norm == NORM_SUM:
+                v = raw / (n_rows + j + 1)
+            else:
+                v = raw
+            if v < best_norm:
+                best_norm = v
+                best = j
+                best_raw = raw
+        frac = 0.0
+        if cost_mode == COST_SEGMENT and 0 <= best < m_cols - 1:
+            ya = s_y * (rs[best] - t_y)
+            yb = s_y * (rs[best + 1] - t_y)
+            if yb != ya:
+                frac = (cs[n_rows - 1] - ya) / (yb - ya)
+                if frac < 0.0:
+                    frac = 0.0
+                elif frac > 1.0:
+                    frac = 1.0
+        return PassResult(best_norm, best, best_raw, frac)
+
+    return best_end
+
+
+#: :func:`_make_best_end` for the 4-lane kernel's rows ``[parity][lane][column]``
+_best_end = _make_best_end(lane_innermost=False)
+#: ... and for the lane-parallel kernel's ``[parity][column + 1][lane]``
+_best_end_simd = _make_best_end(lane_innermost=True)
 
 
 @nb.njit(cache=True, nogil=True)
@@ -378,7 +391,7 @@ def banded_open_end_lanes(cs, rs, l1, s_y, t_y, n_lanes, n_matched, band, end_lo
     b = min(end_hi, phi)
     first = NO_MATCH
     for q in range(n_lanes):
-        one = best_end(cs, rs, s_y[q], t_y[q], rows, plen, p, q, a, b, cost_mode, norm)
+        one = _best_end(cs, rs, s_y[q], t_y[q], rows, plen, p, q, a, b, cost_mode, norm)
         res[q, RES_COST] = one.cost
         res[q, RES_END] = one.end
         res[q, RES_RAW] = one.raw
@@ -426,39 +439,6 @@ def make_simd_work(m_cols: int) -> SimdWork:
     compute on finite values, then masked)."""
     return SimdWork(np.zeros((2, m_cols + COL_PAD, LANES)), np.zeros((2, m_cols + COL_PAD, LANES), dtype=np.int64),
                     np.zeros((2, m_cols + COL_PAD, LANES)), np.zeros((LP_ROWS, LANES)), np.zeros((LANES, 4)))
-
-
-@nb.njit(cache=True, nogil=True)
-def _best_end_simd(cs, rs, s_y, t_y, rows, plen, p, lane, a, b, cost_mode, norm):
-    """:func:`best_end` on the lane-innermost layout."""
-    n_rows = cs.shape[0]
-    m_cols = rs.shape[0]
-    best_norm = np.inf
-    best = -1
-    best_raw = np.inf
-    for j in range(a, b + 1):
-        raw = rows[p, j + 1, lane]
-        if norm == NORM_PATH:
-            v = raw / plen[p, j + 1, lane]
-        elif norm == NORM_SUM:
-            v = raw / (n_rows + j + 1)
-        else:
-            v = raw
-        if v < best_norm:
-            best_norm = v
-            best = j
-            best_raw = raw
-    frac = 0.0
-    if cost_mode == COST_SEGMENT and 0 <= best < m_cols - 1:
-        ya = s_y * (rs[best] - t_y)
-        yb = s_y * (rs[best + 1] - t_y)
-        if yb != ya:
-            frac = (cs[n_rows - 1] - ya) / (yb - ya)
-            if frac < 0.0:
-                frac = 0.0
-            elif frac > 1.0:
-                frac = 1.0
-    return PassResult(best_norm, best, best_raw, frac)
 
 
 @nb.njit(cache=True, nogil=True)
