@@ -142,57 +142,58 @@ max_swing_samples: 2048
 monotone: true
 # paper (the paper's DTW feature match, PhaseEstimator) or tracker (obstacle_phase.phase.tracker)
 method: paper
-# expected swing duration when the caller gives none (the rate prior's centre), s
-tracker_expected_swing_s: 0.5
-# progress grid: from 0 to this, in steps of tracker_progress_step (share of the swing)
-tracker_progress_max: 1.1
-# see tracker_progress_max
-tracker_progress_step: 0.005
-# rate grid: this many log-spaced values between the factors times 1 / expected swing duration
-tracker_rate_points: 9
-# see tracker_rate_points
-tracker_rate_min_factor: 0.6
-# see tracker_rate_points
-tracker_rate_max_factor: 1.6
-# log-normal rate prior: sd of log(rate / nominal)
-tracker_rate_prior_sd: 0.12
-# random walk of progress (share of the swing), per sqrt(second)
-tracker_progress_diffusion_per_sqrt_s: 0.02
-# random walk of log rate, per sqrt(second)
-tracker_rate_diffusion_per_sqrt_s: 0.3
-# amplitude grid (the rise is this times the reference's)
-tracker_amplitude_points: 9
-# see tracker_amplitude_points
-tracker_amplitude_min: 0.85
-# see tracker_amplitude_points
-tracker_amplitude_max: 1.15
-# sd of the amplitude prior
-tracker_amplitude_prior_sd: 0.08
-# amplitudes added beyond the grid's [tracker_amplitude_min, tracker_amplitude_max] (coarser tails: a swing
-# far from the reference's rise)
-tracker_amplitude_tails:
-- 0.625
-- 0.75
-- 1.3
-- 1.5
-- 1.75
-# share of the amplitude prior spread evenly over the grid (a heavy tail: a swing far from the reference's
-# rise is still tracked)
-tracker_amplitude_prior_floor: 0.02
-# reference mismatch: sd of a value error, deg ...
-tracker_model_sd_deg: 1.5
-# ... plus this times the reference's slope (deg/s), s
-tracker_model_slope_s: 0.0
-# ... and its correlation time, s: samples closer than this are not independent evidence against it
-tracker_model_corr_s: 0.03
-# share of uniform likelihood (a surprising sample cannot empty the belief)
-tracker_outlier_share: 0.001
-# onset as a change point: after the last minimum, the swing starts at this rate (per second) ...
-tracker_onset_hazard_per_s: 20.0
-# ... and is confirmed (progress reported) once its posterior probability exceeds this
-tracker_onset_probability: 0.3
-# the swing's start level = the smoothed level at the minimum plus this many noise sigmas (the running minimum
-# of a noisy level is biased low)
-tracker_start_level_shift_sigma: 1.0
-# progress reported = this quantile of the posterior progress (0: the posterior mean)
-tracker_quantile: 0.5
+tracker:
+  # expected swing duration when the caller gives none (the rate prior's centre), s
+  expected_swing_s: 0.5
+  # progress grid: from 0 to this, in steps of progress_step (share of the swing)
+  progress_max: 1.1
+  # see progress_max
+  progress_step: 0.005
+  # rate grid: this many log-spaced values between the factors times 1 / expected swing duration
+  rate_points: 9
+  # see rate_points
+  rate_min_factor: 0.6
+  # see rate_points
+  rate_max_factor: 1.6
+  # log-normal rate prior: sd of log(rate / nominal)
+  rate_prior_sd: 0.12
+  # random walk of progress (share of the swing), per sqrt(second)
+  progress_diffusion_per_sqrt_s: 0.02
+  # random walk of log rate, per sqrt(second)
+  rate_diffusion_per_sqrt_s: 0.3
+  # amplitude grid (the rise is this times the reference's)
+  amplitude_points: 9
+  # see amplitude_points
+  amplitude_min: 0.85
+  # see amplitude_points
+  amplitude_max: 1.15
+  # sd of the amplitude prior
+  amplitude_prior_sd: 0.08
+  # amplitudes added beyond the grid's [amplitude_min, amplitude_max] (coarser tails: a swing far from the
+  # reference's rise)
+  amplitude_tails:
+  - 0.625
+  - 0.75
+  - 1.3
+  - 1.5
+  - 1.75
+  # share of the amplitude prior spread evenly over the grid (a heavy tail: a swing far from the reference's
+  # rise is still tracked)
+  amplitude_prior_floor: 0.02
+  # reference mismatch: sd of a value error, deg ...
+  model_sd_deg: 1.5
+  # ... plus this times the reference's slope (deg/s), s
+  model_slope_s: 0.0
+  # ... and its correlation time, s: samples closer than this are not independent evidence against it
+  model_corr_s: 0.03
+  # share of uniform likelihood (a surprising sample cannot empty the belief)
+  outlier_share: 0.001
+  # onset as a change point: after the last minimum, the swing starts at this rate (per second) ...
+  onset_hazard_per_s: 20.0
+  # ... and is confirmed (progress reported) once its posterior probability exceeds this
+  onset_probability: 0.3
+  # the swing's start level = the smoothed level at the minimum plus this many noise sigmas (the running
+  # minimum of a noisy level is biased low)
+  start_level_shift_sigma: 1.0
+  # progress reported = this quantile of the posterior progress (0: the posterior mean)
+  quantile: 0.5

@@ -371,9 +371,16 @@ support_transfer_share_of_swing: 0.3
 # time step of the internal simulation grid (markers and IMU are sampled from it)
 sim_dt_s: 0.001
 solve:
+  # solve each crossing swing for clearance (refusing a trial it cannot clear); off: the drawn curves on the
+  # planned pelvis, whose feet may pass through the obstacle
   enabled: false
+  # the toe passes at least this far above the obstacle's top (a hard constraint); the drawn clearance is the
+  # target, its shortfall charged by clearance_cost_deg2
   toe_clearance_min_mm: 20.0
+  # cost of each 10 mm the toe falls short of the drawn clearance (squared), in the objective's units
   clearance_cost_deg2: 4.0
+  # the lead foot lands this much further ahead of the pelvis, tried in turn until both crossing swings clear,
+  # mm
   lead_offset_changes_mm:
   - 0.0
   - 50.0
@@ -381,16 +388,31 @@ solve:
   - 100.0
   - -100.0
   - 150.0
+  # the whole sole (heel-toe line) passes at least this far above the obstacle's top, mm
   sole_clearance_min_mm: 20.0
+  # toe, heel and malleolus stay at least this far outside the obstacle's side-view box at every instant, mm
   outside_margin_mm: 10.0
+  # cost of a 50 mm pelvis shift (or a tilt change of tilt_scale_share) in the objective's units: mean squared
+  # change of hip and knee curves, deg^2
   pelvis_cost_deg2: 1.0
+  # the pelvic tilt's amplitude change that costs pelvis_cost_deg2, share of the configured tilt
   tilt_scale_share: 0.5
+  # bound of the mid-swing hip-angle offset, deg
   thigh_offset_max_deg: 15.0
+  # bound of the mid-swing knee-angle offset, deg
   knee_offset_max_deg: 20.0
+  # bound of each of the pelvis's forward shifts over the swing (symmetric and antisymmetric), mm
   pelvis_shift_max_mm: 150.0
+  # the pelvis keeps moving forward at least this fast over the swing, m/s
   pelvis_min_speed_mps: 0.1
+  # the solve evaluates every grid_step-th sample of the simulation grid (checked on all of them)
   grid_step: 8
+  # on the full grid the toe clearance may fall this much short of the target the coarse solve met, mm
   full_grid_tolerance_mm: 2.0
+  # a trial whose crossing the solve cannot clear is refused and drawn again (its own seed keys) up to this
+  # many times
   max_redraws: 5
+  # a start whose solution costs less than this ends the search over starts, deg^2
   good_enough_cost_deg2: 25.0
+  # iterations of each SLSQP start
   max_iterations: 40

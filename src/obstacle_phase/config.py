@@ -254,6 +254,7 @@ def compose_config(overrides: list[str] | None = None, config_dir: Path | str | 
     register_configs()
     conf_dir = str(Path(config_dir or CONF_DIR).resolve())
     overrides = [str(o) for o in (overrides or [])]
+    _check_renamed(overrides)
     _check_group_options(overrides, Path(conf_dir))
     try:
         cfg = _compose_hydra(conf_dir, overrides)
@@ -362,6 +363,19 @@ def _override_message(exc: Exception, overrides: list[str]) -> str | None:
             return None
         return f"{key}: expected {type_expectation(*found)}, got {value!r}"
     return None
+
+
+def _check_renamed(overrides: list[str]) -> None:
+    """An override of a field an earlier version named flat (``phase.tracker_quantile=0.4``): one line naming
+    its nested name (``phase.tracker.quantile``)."""
+    from obstacle_phase.config_base import field_types, renamed
+
+    sections = field_types(Config)
+    for o in overrides:
+        section, _, name = o.lstrip("+~").partition("=")[0].partition(".")
+        moved = renamed(sections[section], name) if section in sections and "." not in name else None
+        if moved:
+            raise ConfigError(moved)
 
 
 def _check_group_options(overrides: list[str], conf_dir: Path) -> None:
@@ -473,13 +487,21 @@ def default_group_yaml(section: str) -> str:
     head = (f"# {section}: defaults of the schema (obstacle_phase.config.Config.{section}).\n"
             "# Regenerate with `python -m obstacle_phase.config --write-defaults` after changing the schema;\n"
             "# tests/test_config.py checks that this file and the schema agree.\n")
-    parts = [head]
-    for f in dataclasses.fields(obj):
-        doc = f.metadata.get("doc", "")
-        if doc:
-            parts.append("".join(f"# {line}\n" for line in textwrap.wrap(doc, 108)))
-        parts.append(yaml.safe_dump({f.name: body[f.name]}, sort_keys=False))
-    return "".join(parts)
+    def fields_yaml(o, values: dict, indent: str) -> list[str]:
+        out = []
+        for f in dataclasses.fields(o):
+            doc = f.metadata.get("doc", "")
+            if doc:
+                out.append("".join(f"{indent}# {line}\n" for line in textwrap.wrap(doc, 108 - len(indent))))
+            value = getattr(o, f.name)
+            if dataclasses.is_dataclass(value):  # a nested section: its fields, each with its doc
+                out.append(f"{indent}{f.name}:\n")
+                out += fields_yaml(value, values[f.name], indent + "  ")
+            else:
+                out.append(textwrap.indent(yaml.safe_dump({f.name: values[f.name]}, sort_keys=False), indent))
+        return out
+
+    return "".join([head, *fields_yaml(obj, body, "")])
 
 
 def _group_file(section: str) -> Path:

@@ -232,6 +232,10 @@ def from_dict(cls: type[T], values: dict | None) -> T:
         return values
     names = {f.name: f for f in dataclasses.fields(cls)}
     unknown = set(values) - set(names)
+    for key in sorted(unknown):
+        moved = renamed(cls, key)
+        if moved:
+            raise ConfigError(moved)
     if unknown:
         raise ConfigError(f"{cls.__name__}: unknown field(s) {sorted(unknown)}; expected some of {sorted(names)}")
     kwargs = {}
@@ -249,6 +253,17 @@ def from_dict(cls: type[T], values: dict | None) -> T:
         else:
             kwargs[key] = val
     return cls(**kwargs)
+
+
+def renamed(cls: type, key: str) -> str | None:
+    """The one-line error for ``key``, a flat field name of an earlier version that section ``cls`` moved into
+    a nested section (its ``RENAMED_PREFIXES``: ``{"phase.tracker_": "phase.tracker."}``), naming the new
+    key; None when ``key`` is no such name."""
+    for old, new in getattr(cls, "RENAMED_PREFIXES", {}).items():
+        section, _, prefix = old.rpartition(".")
+        if key.startswith(prefix) and len(key) > len(prefix):
+            return f"{section}.{key}: renamed to {new}{key[len(prefix):]}"
+    return None
 
 
 def to_dict(obj: Any) -> dict:

@@ -9,6 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from method_checks import assert_a_bad_sample_is_held, assert_imports_no_heavy_modules, thigh_streams
 
 from obstacle_phase.phase import PhaseConfig, PhaseEstimator, make_estimator, run_stream
+from obstacle_phase.phase.config import TrackerConfig
 from obstacle_phase.phase.tracker import ProgressTracker
 
 PROF = P.SwingProfile(duration_s=0.8, min_deg=-12.0, peak_deg=60.0, peak_at=0.7, end_deg=40.0)
@@ -176,7 +177,7 @@ def test_a_swing_whose_rise_is_far_from_the_references_is_still_tracked_by_the_a
     on = (p > 0) & (p < 1)
     rmse = {}
     for name, cfg in [("tails", PhaseConfig()),
-                      ("none", PhaseConfig(tracker_amplitude_tails=[], tracker_amplitude_prior_floor=0.0))]:
+                      ("none", PhaseConfig(tracker=TrackerConfig(amplitude_tails=[], amplitude_prior_floor=0.0)))]:
         tr = ProgressTracker(reference_thigh_deg=REF_THIGH, reference_knee_deg=REF_KNEE,
                              expected_swing_s=PROF.duration_s, config=cfg)
         rmse[name] = _rmse(run_stream(tr, t, y)["progress"][on] - p[on])

@@ -20,7 +20,7 @@ def make_estimator(*, reference_thigh_deg, reference_knee_deg, expected_swing_s:
                    config: PhaseConfig | None = None):
     """The progress estimator ``config.method`` names (``"paper"`` or ``"tracker"``), on this reference.
 
-    ``expected_swing_s`` (s) centres the tracker's rate prior (None: ``config.tracker_expected_swing_s``); the
+    ``expected_swing_s`` (s) centres the tracker's rate prior (None: ``config.tracker.expected_swing_s``); the
     paper's estimator does not use it. Both have ``reset()`` and ``update(t_s, thigh_deg) -> Estimate``.
     """
     c = config or PhaseConfig()

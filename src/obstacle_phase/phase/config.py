@@ -9,7 +9,8 @@ loop builds ``PhaseConfig()`` directly.
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import ClassVar
 
 from obstacle_phase.config_base import check, param, validate
 
@@ -54,6 +55,60 @@ class EstimatorMethod(enum.StrEnum):
 
 #: the largest sample counts and grid sizes accepted (each sets memory preallocated per estimator)
 _MAX_N = 100000
+
+
+@dataclass
+class TrackerConfig:
+    """The progress tracker (``obstacle_phase.phase.tracker``, section ``phase.tracker``; docs/notes/tracker.md
+    for the measurements)."""
+
+    expected_swing_s: float = param(0.5, doc="expected swing duration when the caller gives none (the "
+                                    "rate prior's centre), s", gt=0.0, le=60.0)
+    progress_max: float = param(1.1, doc="progress grid: from 0 to this, in steps of "
+                                "progress_step (share of the swing)", ge=1.0, le=100.0)
+    progress_step: float = param(0.005, doc="see progress_max", gt=0.0, le=0.05)
+    rate_points: int = param(9, doc="rate grid: this many log-spaced values between the factors times "
+                             "1 / expected swing duration", ge=1, le=10000)
+    rate_min_factor: float = param(0.6, doc="see rate_points", gt=0.0, le=1.0)
+    rate_max_factor: float = param(1.6, doc="see rate_points", ge=1.0, le=1e3)
+    rate_prior_sd: float = param(0.12, doc="log-normal rate prior: sd of log(rate / nominal)", gt=0.0,
+                                 le=1e3)
+    progress_diffusion_per_sqrt_s: float = param(0.02, doc="random walk of progress (share of the "
+                                                 "swing), per sqrt(second)", ge=0.0, le=1e3)
+    rate_diffusion_per_sqrt_s: float = param(0.3, doc="random walk of log rate, per sqrt(second)",
+                                             ge=0.0, le=1e3)
+    amplitude_points: int = param(9, doc="amplitude grid (the rise is this times the reference's)",
+                                  ge=1, le=10000)
+    amplitude_min: float = param(0.85, doc="see amplitude_points", gt=0.0, le=1.0)
+    amplitude_max: float = param(1.15, doc="see amplitude_points", ge=1.0, le=1e3)
+    amplitude_prior_sd: float = param(0.08, doc="sd of the amplitude prior", gt=0.0, le=1e3)
+    amplitude_tails: list[float] = param(factory=lambda: [0.625, 0.75, 1.3, 1.5, 1.75],
+                                         doc="amplitudes added beyond the grid's [amplitude_min, "
+                                         "amplitude_max] (coarser tails: a swing far from the "
+                                         "reference's rise)", gt=0.0, le=1e3, max_items=100)
+    amplitude_prior_floor: float = param(0.02, doc="share of the amplitude prior spread evenly over the "
+                                         "grid (a heavy tail: a swing far from the reference's rise "
+                                         "is still tracked)", ge=0.0, le=1.0)
+    model_sd_deg: float = param(1.5, doc="reference mismatch: sd of a value error, deg ...", gt=0.0,
+                                le=1e3)
+    model_slope_s: float = param(0.0, doc="... plus this times the reference's slope (deg/s), s",
+                                 ge=0.0, le=1e3)
+    model_corr_s: float = param(0.03, doc="... and its correlation time, s: samples closer than this "
+                                "are not independent evidence against it", ge=0.0, le=1e3)
+    outlier_share: float = param(0.001, doc="share of uniform likelihood (a surprising sample cannot "
+                                 "empty the belief)", gt=0.0, lt=1.0)
+    onset_hazard_per_s: float = param(20.0, doc="onset as a change point: after the last minimum, the "
+                                      "swing starts at this rate (per second) ...", gt=0.0, le=1e6)
+    onset_probability: float = param(0.3, doc="... and is confirmed (progress reported) once its "
+                                     "posterior probability exceeds this", gt=0.0, lt=1.0)
+    start_level_shift_sigma: float = param(1.0, doc="the swing's start level = the smoothed level at "
+                                           "the minimum plus this many noise sigmas (the running minimum "
+                                           "of a noisy level is biased low)", ge=-100.0, le=100.0)
+    quantile: float = param(0.5, doc="progress reported = this quantile of the posterior progress (0: "
+                            "the posterior mean)", ge=0.0, lt=1.0)
+
+    def __post_init__(self) -> None:
+        validate(self, "phase.tracker")
 
 
 @dataclass
@@ -195,51 +250,11 @@ class PhaseConfig:
     method: EstimatorMethod = param(EstimatorMethod.paper, doc="paper (the paper's DTW feature match, "
                                     "PhaseEstimator) or tracker (obstacle_phase.phase.tracker)")
 
-    # --- the tracker (obstacle_phase.phase.tracker; docs/notes/tracker.md for the measurements) ---
-    tracker_expected_swing_s: float = param(0.5, doc="expected swing duration when the caller gives none (the "
-                                            "rate prior's centre), s", gt=0.0, le=60.0)
-    tracker_progress_max: float = param(1.1, doc="progress grid: from 0 to this, in steps of "
-                                        "tracker_progress_step (share of the swing)", ge=1.0, le=100.0)
-    tracker_progress_step: float = param(0.005, doc="see tracker_progress_max", gt=0.0, le=0.05)
-    tracker_rate_points: int = param(9, doc="rate grid: this many log-spaced values between the factors times "
-                                     "1 / expected swing duration", ge=1, le=10000)
-    tracker_rate_min_factor: float = param(0.6, doc="see tracker_rate_points", gt=0.0, le=1.0)
-    tracker_rate_max_factor: float = param(1.6, doc="see tracker_rate_points", ge=1.0, le=1e3)
-    tracker_rate_prior_sd: float = param(0.12, doc="log-normal rate prior: sd of log(rate / nominal)", gt=0.0,
-                                         le=1e3)
-    tracker_progress_diffusion_per_sqrt_s: float = param(0.02, doc="random walk of progress (share of the "
-                                                         "swing), per sqrt(second)", ge=0.0, le=1e3)
-    tracker_rate_diffusion_per_sqrt_s: float = param(0.3, doc="random walk of log rate, per sqrt(second)",
-                                                     ge=0.0, le=1e3)
-    tracker_amplitude_points: int = param(9, doc="amplitude grid (the rise is this times the reference's)",
-                                          ge=1, le=10000)
-    tracker_amplitude_min: float = param(0.85, doc="see tracker_amplitude_points", gt=0.0, le=1.0)
-    tracker_amplitude_max: float = param(1.15, doc="see tracker_amplitude_points", ge=1.0, le=1e3)
-    tracker_amplitude_prior_sd: float = param(0.08, doc="sd of the amplitude prior", gt=0.0, le=1e3)
-    tracker_amplitude_tails: list[float] = param(factory=lambda: [0.625, 0.75, 1.3, 1.5, 1.75],
-                                                 doc="amplitudes added beyond the grid's [tracker_amplitude_min, "
-                                                 "tracker_amplitude_max] (coarser tails: a swing far from the "
-                                                 "reference's rise)", gt=0.0, le=1e3, max_items=100)
-    tracker_amplitude_prior_floor: float = param(0.02, doc="share of the amplitude prior spread evenly over the "
-                                                 "grid (a heavy tail: a swing far from the reference's rise "
-                                                 "is still tracked)", ge=0.0, le=1.0)
-    tracker_model_sd_deg: float = param(1.5, doc="reference mismatch: sd of a value error, deg ...", gt=0.0,
-                                        le=1e3)
-    tracker_model_slope_s: float = param(0.0, doc="... plus this times the reference's slope (deg/s), s",
-                                         ge=0.0, le=1e3)
-    tracker_model_corr_s: float = param(0.03, doc="... and its correlation time, s: samples closer than this "
-                                        "are not independent evidence against it", ge=0.0, le=1e3)
-    tracker_outlier_share: float = param(0.001, doc="share of uniform likelihood (a surprising sample cannot "
-                                         "empty the belief)", gt=0.0, lt=1.0)
-    tracker_onset_hazard_per_s: float = param(20.0, doc="onset as a change point: after the last minimum, the "
-                                              "swing starts at this rate (per second) ...", gt=0.0, le=1e6)
-    tracker_onset_probability: float = param(0.3, doc="... and is confirmed (progress reported) once its "
-                                             "posterior probability exceeds this", gt=0.0, lt=1.0)
-    tracker_start_level_shift_sigma: float = param(1.0, doc="the swing's start level = the smoothed level at "
-                                                   "the minimum plus this many noise sigmas (the running minimum "
-                                                   "of a noisy level is biased low)", ge=-100.0, le=100.0)
-    tracker_quantile: float = param(0.5, doc="progress reported = this quantile of the posterior progress (0: "
-                                    "the posterior mean)", ge=0.0, lt=1.0)
+    # --- the tracker (obstacle_phase.phase.tracker) ---
+    tracker: TrackerConfig = field(default_factory=TrackerConfig)
+
+    #: flat names of earlier versions -> their nested place (refused with the new name: config_base.renamed)
+    RENAMED_PREFIXES: ClassVar[dict[str, str]] = {"phase.tracker_": "phase.tracker."}
 
     def __post_init__(self) -> None:
         s = "phase"

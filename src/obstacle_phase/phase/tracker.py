@@ -8,26 +8,26 @@ updates it with every sample, so noise is averaged over time and the flat parts 
 minimum, the peak), where a single match cannot tell progress, are bridged by a constant-rate motion model.
 
 - **State.** A discrete posterior over (amplitude s, rate r, progress p) on a grid: p from 0 to
-  ``tracker_progress_max`` in steps of ``tracker_progress_step`` (share of the swing), r = progress per second
-  on ``tracker_rate_points`` log-spaced values from ``tracker_rate_min_factor`` to ``tracker_rate_max_factor``
-  times the nominal rate 1 / expected swing duration (log-normal prior, sd ``tracker_rate_prior_sd``), s on
-  ``tracker_amplitude_points`` values in [``tracker_amplitude_min``, ``tracker_amplitude_max``] plus the
-  coarser ``tracker_amplitude_tails`` beyond them (the rise is s times the reference's; prior: normal about
-  1 with sd ``tracker_amplitude_prior_sd``, a share ``tracker_amplitude_prior_floor`` of it spread evenly
+  ``tracker.progress_max`` in steps of ``tracker.progress_step`` (share of the swing), r = progress per second
+  on ``tracker.rate_points`` log-spaced values from ``tracker.rate_min_factor`` to ``tracker.rate_max_factor``
+  times the nominal rate 1 / expected swing duration (log-normal prior, sd ``tracker.rate_prior_sd``), s on
+  ``tracker.amplitude_points`` values in [``tracker.amplitude_min``, ``tracker.amplitude_max``] plus the
+  coarser ``tracker.amplitude_tails`` beyond them (the rise is s times the reference's; prior: normal about
+  1 with sd ``tracker.amplitude_prior_sd``, a share ``tracker.amplitude_prior_floor`` of it spread evenly
   over the points, so a swing whose rise is far from the reference's, e.g. 1.6x, is still tracked where a
   grid ending at 1.15 pinned its progress at the reference's peak); plus one "not started" state, the
   reservoir.
 - **Onset as a change point.** The shared onset detector's smoothed running minimum
   (:mod:`obstacle_phase.phase.onset`, an exponentially weighted local linear fit) marks where the swing would
   start: at each new minimum every hypothesis goes back to the reservoir and the start level v0 is set to the
-  smoothed level there plus ``tracker_start_level_shift_sigma`` noise sigmas (the running minimum of a noisy
-  level is biased low). From the reservoir the swing starts at a hazard of ``tracker_onset_hazard_per_s``
+  smoothed level there plus ``tracker.start_level_shift_sigma`` noise sigmas (the running minimum of a noisy
+  level is biased low). From the reservoir the swing starts at a hazard of ``tracker.onset_hazard_per_s``
   per second, entering p = 0 with the priors of s and r (half of what leaves over an interval enters before
   the move and half after it, since it started on average mid-interval: at 25 Hz an entry at the end alone
   lags by half a period). The reservoir predicts the thigh flat at v0, a
   started hypothesis predicts the reference's own start shape (flat minimum, then the rise), so the
   change point is decided by the whole rise seen so far, not by a threshold on the latest samples. Once the
-  probability that the swing has started exceeds ``tracker_onset_probability`` the rise is confirmed and
+  probability that the swing has started exceeds ``tracker.onset_probability`` the rise is confirmed and
   progress is reported from the estimated minimum on (the hypotheses that started earlier already sit at
   their progress). A false onset (the recent samples fall back below v0 by more than the noise allows, while
   progress is below ``restart_max_progress``) re-arms the detector, as in the paper's estimator; so does a
@@ -35,22 +35,22 @@ minimum, the peak), where a single match cannot tell progress, are bridged by a 
   margin above the start: a swing cannot be under way there (a false onset taken early in the stance's
   descent otherwise ran on the motion model to the end of the swing).
 - **Prediction** (constant rate): over dt every cell moves by r dt (linear interpolation between cells), with a
-  random walk of ``tracker_progress_diffusion_per_sqrt_s`` sqrt(dt) on p and of
-  ``tracker_rate_diffusion_per_sqrt_s`` sqrt(dt) on log r (to the neighbouring rate rows; applied once the
+  random walk of ``tracker.progress_diffusion_per_sqrt_s`` sqrt(dt) on p and of
+  ``tracker.rate_diffusion_per_sqrt_s`` sqrt(dt) on log r (to the neighbouring rate rows; applied once the
   share it moves has accumulated to 4 %: at the defaults every update at 25-50 Hz, every second one at
   75-125 Hz, every third at 150 Hz; the same variance per second).
 - **Measurement** (the reference as the measurement model). The thigh sample v is Gaussian about
   ``v0 + s (h(p) - h(0))``, h the reference thigh (linear between its samples, flat past 1), with variance
   sigma_noise^2 + k sigma_model^2: sigma_noise estimated online from the pre-onset samples, sigma_model =
-  ``tracker_model_sd_deg`` plus ``tracker_model_slope_s`` times the reference's local slope in deg/s, and
-  k = max(1, ``tracker_model_corr_s`` / dt): the reference's mismatch is not white (it persists over the
-  swing), so samples closer than ``tracker_model_corr_s`` do not count as independent evidence against it
+  ``tracker.model_sd_deg`` plus ``tracker.model_slope_s`` times the reference's local slope in deg/s, and
+  k = max(1, ``tracker.model_corr_s`` / dt): the reference's mismatch is not white (it persists over the
+  swing), so samples closer than ``tracker.model_corr_s`` do not count as independent evidence against it
   (the belief then does not grow more confident with the rate alone). A share
-  ``tracker_outlier_share`` of uniform likelihood keeps a surprising sample from emptying the grid;
+  ``tracker.outlier_share`` of uniform likelihood keeps a surprising sample from emptying the grid;
   hypotheses (and the reservoir) whose weight falls below 1e-5 are dropped. Each (amplitude, rate) row
   keeps the range of progress cells it occupies, and the prediction and the measurement visit only those
   (a median 370 of the 27846 cells in a swing at the defaults), in one compiled call per update.
-- **Output.** Progress = the ``tracker_quantile`` quantile of the posterior progress given the swing started
+- **Output.** Progress = the ``tracker.quantile`` quantile of the posterior progress given the swing started
   (0: the posterior mean), clipped to [0, 1] and never below the previous update's within a swing (never a
   jump backwards); knee command = the reference knee at that progress.
 
@@ -303,8 +303,9 @@ class ProgressTracker(GatedMethod):
     ----------
     reference_thigh_deg : (m,) predicted thigh over the swing (thigh minimum to knee minimum), degrees, m >= 8.
     reference_knee_deg : (m_knee,) predicted knee over the same segment, degrees, m_knee >= 2.
-    expected_swing_s : expected swing duration, s (the rate prior's centre); None: ``tracker_expected_swing_s``.
-    config : :class:`PhaseConfig` (None: defaults); the ``tracker_*`` fields, the onset and sample fields.
+    expected_swing_s : expected swing duration, s (the rate prior's centre); None: ``tracker.expected_swing_s``.
+    config : :class:`PhaseConfig` (None: defaults); its ``tracker`` section (``phase.tracker.*``), the onset and
+        sample fields.
     """
 
     name = "tracker"
@@ -314,40 +315,40 @@ class ProgressTracker(GatedMethod):
         c = self.config = config or PhaseConfig()
         rs = self.reference_thigh_deg = checked_reference(reference_thigh_deg, "reference_thigh_deg", 8, c)
         self.reference_knee_deg = checked_reference(reference_knee_deg, "reference_knee_deg", 2, c)
-        d = float(c.tracker_expected_swing_s if expected_swing_s is None else expected_swing_s)
+        d = float(c.tracker.expected_swing_s if expected_swing_s is None else expected_swing_s)
         if not (math.isfinite(d) and d > 0):
             raise ValueError(f"expected_swing_s: expected a finite duration > 0 s, got {expected_swing_s!r}")
         self.expected_swing_s = d
-        step = float(c.tracker_progress_step)
-        n_p = math.floor(float(c.tracker_progress_max) / step + 1e-9) + 1
+        step = float(c.tracker.progress_step)
+        n_p = math.floor(float(c.tracker.progress_max) / step + 1e-9) + 1
         self._step = step
         self._p = step * np.arange(n_p)
         h = _interp_ref(rs, self._p)
         self._h_rel = np.ascontiguousarray(h - rs[0])
         #: the smallest rise above the start the amplitude grid allows at each progress cell, deg
-        self._rise_min = np.minimum(self._h_rel * float(c.tracker_amplitude_min),
-                                    self._h_rel * float(c.tracker_amplitude_max))
+        self._rise_min = np.minimum(self._h_rel * float(c.tracker.amplitude_min),
+                                    self._h_rel * float(c.tracker.amplitude_max))
         # the reference's local slope in deg/s at the nominal rate (for the timing part of the model error)
         slope = np.gradient(h, self._p) / d
-        sd_model = float(c.tracker_model_sd_deg) + float(c.tracker_model_slope_s) * np.abs(slope)
+        sd_model = float(c.tracker.model_sd_deg) + float(c.tracker.model_slope_s) * np.abs(slope)
         self._var_model = np.ascontiguousarray(sd_model * sd_model)
         nominal = 1.0 / d
-        n_r = int(c.tracker_rate_points)
-        lo, hi = math.log(float(c.tracker_rate_min_factor)), math.log(float(c.tracker_rate_max_factor))
+        n_r = int(c.tracker.rate_points)
+        lo, hi = math.log(float(c.tracker.rate_min_factor)), math.log(float(c.tracker.rate_max_factor))
         logs = np.linspace(lo, hi, n_r) if n_r > 1 else np.zeros(1)
         self._rates = nominal * np.exp(logs)
         self._log_step = (hi - lo) / (n_r - 1) if n_r > 1 else 1.0
-        rp = np.exp(-0.5 * (logs / float(c.tracker_rate_prior_sd)) ** 2)
+        rp = np.exp(-0.5 * (logs / float(c.tracker.rate_prior_sd)) ** 2)
         self._rate_prior = rp / rp.sum()
-        n_s = int(c.tracker_amplitude_points)
-        core = (np.linspace(float(c.tracker_amplitude_min), float(c.tracker_amplitude_max), n_s)
+        n_s = int(c.tracker.amplitude_points)
+        core = (np.linspace(float(c.tracker.amplitude_min), float(c.tracker.amplitude_max), n_s)
                 if n_s > 1 else np.ones(1))
-        tails = [float(a) for a in c.tracker_amplitude_tails if not core[0] <= float(a) <= core[-1]]
+        tails = [float(a) for a in c.tracker.amplitude_tails if not core[0] <= float(a) <= core[-1]]
         self._amps = np.array(sorted([*core, *tails]))
         n_s = self._amps.size
-        ap = np.exp(-0.5 * ((self._amps - 1.0) / float(c.tracker_amplitude_prior_sd)) ** 2)
+        ap = np.exp(-0.5 * ((self._amps - 1.0) / float(c.tracker.amplitude_prior_sd)) ** 2)
         ap = ap / ap.sum()
-        floor = float(c.tracker_amplitude_prior_floor)
+        floor = float(c.tracker.amplitude_prior_floor)
         self._amp_prior = (1.0 - floor) * ap + floor / n_s
         self._bel = np.zeros((n_s, n_r, n_p))
         #: each (amplitude, rate) row's occupied progress cells lo..hi (empty: lo > hi); every other cell is 0
@@ -357,19 +358,19 @@ class ProgressTracker(GatedMethod):
         self._nhi = np.zeros(n_r, dtype=np.int64)
         self._tmp = np.zeros(n_p)
         self._likc, self._ivar, self._isd = np.zeros(n_p), np.zeros(n_p), np.zeros(n_p)
-        self._q_p_per_s = (float(c.tracker_progress_diffusion_per_sqrt_s) / step) ** 2 / 2.0
-        self._mix_per_s = (float(c.tracker_rate_diffusion_per_sqrt_s) / self._log_step) ** 2 / 2.0
+        self._q_p_per_s = (float(c.tracker.progress_diffusion_per_sqrt_s) / step) ** 2 / 2.0
+        self._mix_per_s = (float(c.tracker.rate_diffusion_per_sqrt_s) / self._log_step) ** 2 / 2.0
         self._mix_acc = 0.0
-        self._outlier = float(c.tracker_outlier_share)
-        self._model_corr_s = float(c.tracker_model_corr_s)
+        self._outlier = float(c.tracker.outlier_share)
+        self._model_corr_s = float(c.tracker.model_corr_s)
         self._res = np.zeros(1)
         self._out = np.zeros(2)
         self._marg = np.zeros(n_p)
-        self._quantile = float(c.tracker_quantile)
+        self._quantile = float(c.tracker.quantile)
         self._entry = np.ascontiguousarray(np.outer(self._amp_prior, self._rate_prior))
-        self._hazard = float(c.tracker_onset_hazard_per_s)
-        self._onset_prob = float(c.tracker_onset_probability)
-        self._v0_shift = float(c.tracker_start_level_shift_sigma)
+        self._hazard = float(c.tracker.onset_hazard_per_s)
+        self._onset_prob = float(c.tracker.onset_probability)
+        self._v0_shift = float(c.tracker.start_level_shift_sigma)
         self._v0 = 0.0
         self._onset = OnsetDetector.from_config(c)
         self._init_gate(c)
