@@ -96,7 +96,7 @@ def injections(draw):
         if kind == "bad_time":
             p = draw(st.sampled_from([math.nan, math.inf, -math.inf, 1e30, -1e30, 1000.0, -0.5, -1e-3, 0.1]))
         elif kind == "repeat":
-            p = draw(st.integers(1, 40))
+            p = draw(st.integers(1, 200))
         elif kind == "restart":
             p = draw(st.sampled_from([0.0, -100.0, 3.0])) + draw(st.floats(0.0, 2.0))
         elif kind == "jump":
@@ -235,6 +235,28 @@ def test_five_repeated_timestamps_mid_crossing_hold_the_set_point_and_the_crossi
     after = cmds[i + 5:_mid_crossing(w, truths[0], 0.9)]
     assert all(c.valid and c.state == "crossing" for c in after)
     assert not any(c.state == "fault" for c in cmds) and sum(c.entered for c in cmds) == N_TRIALS
+
+
+def test_a_clock_stuck_mid_crossing_ends_the_crossing_after_the_dropout_limit_and_ramps_to_the_safe_knee(walk):
+    """200 samples (1.3 s) all stamped with the same time inside a crossing: no usable time, yet the crossing
+    must not hold its flexed knee for good. Each such step counts as a sample period: after
+    max_crossing_dropout_s the crossing ends and the command ramps to the safe knee; the next crossings are
+    entered."""
+    w, truths, _, ctl = walk
+    cfg = ctl.config
+    s = clean_samples(w)
+    i = _mid_crossing(w, truths[0], 0.4)
+    t_stuck = s[i - 1][0]
+    s = s[:i] + [(t_stuck, v, h) for _, v, h in s[i:i + 200]] + s[i + 200:]
+    cmds = drive(ctl, s)  # (rate limit checked at every step on Command.t_s)
+    stuck = cmds[i:i + 200]
+    n_fault = next(k for k, c in enumerate(stuck) if c.state == "fault")
+    assert abs(n_fault - cfg.max_crossing_dropout_s * RATE_HZ) <= 2
+    assert stuck[n_fault].reason.startswith("dropout of")
+    assert stuck[-1].knee_set_point_deg == cfg.safe_knee_deg  # ramped down while the clock was stuck
+    assert stuck[n_fault].knee_set_point_deg > 40.0  # (not a jump: it was still flexed when the fault began)
+    ent = entered_crossings(cmds, w["t_s"].tolist())
+    assert all(crossing_entered(ent, tr) for tr in truths[1:])
 
 
 def test_one_sample_stamped_0_mid_crossing_is_one_rejected_sample(walk):

@@ -35,7 +35,8 @@ The safety contract (``docs/control.md``), enforced in one place, the output sta
 - The knee command :attr:`Command.knee_set_point_deg` is always finite, inside ``[knee_min_deg, knee_max_deg]``
   (whatever the state: stance, level walking, crossing, fault; a non-finite target holds the last command),
   and moves no faster than ``max_knee_rate_deg_s`` on the sample clock: every change of target, a fault
-  included, is a ramp. A step whose sample carries no usable time holds the command.
+  included, is a ramp. A step whose sample carries no usable time counts as one sample period (the median of
+  the last intervals), so dropout timers and ramps go on while the timestamps are bad.
 - One sample gate and one clock (:class:`~obstacle_phase.phase.stream.SampleGate` on ``phase``'s fields),
   shared with the progress methods: the controller checks each sample once and feeds the methods only the
   samples it accepted (they take them as checked: :func:`~obstacle_phase.phase.stream.feed_checked`). A bad timestamp (non-finite,
@@ -48,8 +49,9 @@ The safety contract (``docs/control.md``), enforced in one place, the output sta
   the crossing resumes when valid samples return; only a dropout longer than ``max_crossing_dropout_s``
   ends it (a fault: the command ramps to ``safe_knee_deg``).
 - A fault ends by itself after ``fault_hold_s`` of clean samples, whatever the timestamps were, and the next
-  crossing is entered: no sample sequence locks the controller up (a stream with no usable time at all holds
-  the command until usable times return; the gate then needs ``phase.timing_confirm_samples`` of them).
+  crossing is entered: no sample sequence locks the controller up (a stream with no usable time at all ends a
+  crossing after ``max_crossing_dropout_s`` worth of sample periods and ramps to the safe knee; the fault ends
+  once usable times return, ``phase.timing_confirm_samples`` of them for the gate, and clean samples follow).
 
 Trigger (``trigger``): ``"flag"`` (``crossing_flag=True`` on any step before the swing, as the paper assumes
 the crossing is known), ``"ankle"`` (the sound ankle rises more than ``trigger_ankle_rise_mm`` above its
@@ -87,7 +89,8 @@ STATES = (STANCE, LEVEL_SWING, CROSSING, FAULT)
 class Command(NamedTuple):
     """One step's output. Angles in degrees, times in seconds."""
 
-    #: the controller's clock: the newest sample time the gate used (nan before the first), s
+    #: the controller's clock: the newest sample time the gate used (nan before the first), s; on a step whose
+    #: sample has no usable time, plus a sample period per such step since then
     t_s: float
     #: one of :data:`STATES`
     state: str
@@ -236,6 +239,7 @@ class CrossingController:
         self._last_valid_t = math.nan
         self._ok_t = math.nan  # time of the previous step's sample when it was accepted (nan: it was not)
         self._clean_s = 0.0  # clean sample time since the fault began, s
+        self._stuck_s = 0.0  # sample periods of the steps since the clock last moved (no usable time), s
         self._reason = ""
         self._set_point = self._stance_knee
         self._out = min(max(self._stance_knee, self._knee_min), self._knee_max)  # the last command, deg
@@ -290,8 +294,13 @@ class CrossingController:
             self._ok_t = math.nan
             now = gate.clock_t
             if now > clock0:  # a good time with a bad thigh value: the clock runs on
+                self._stuck_s = 0.0
                 self._on_time(now, ankle_height_mm, crossing_flag)
+            else:  # no usable time: the step still takes a sample period (the dropout timers and ramps go on)
+                self._stuck_s += self._period_s()
+                now += self._stuck_s
             return self._rejected(now, why)
+        self._stuck_s = 0.0
         self._ok_t = t
         if action == NEW_STREAM:
             return self._new_stream(t, v, ankle_height_mm, crossing_flag, why)
@@ -307,6 +316,18 @@ class CrossingController:
         if state == CROSSING:
             return self._crossing_step(t, v)
         return self._level_step(t, v)
+
+    def _period_s(self) -> float:
+        """The sample period, s: the median of the last (up to 5) intervals between accepted samples, at most
+        phase.max_forward_gap_s (0 until two samples). Read only on steps without a usable time."""
+        r = self._thigh
+        n = min(r.n, r.cap, 6)
+        if n < 2:
+            return 0.0
+        tm, cap, last = r._tm, r.cap, r.n - 1
+        d = sorted(tm[(last - k) % cap] - tm[(last - k - 1) % cap] for k in range(n - 1))
+        p = d[len(d) // 2]
+        return p if 0.0 < p <= self._gate.max_forward_gap_s else 0.0
 
     def _on_time(self, t: float, ankle_height_mm, crossing_flag) -> None:
         self._track_ankle(t, ankle_height_mm)
@@ -634,8 +655,8 @@ class CrossingController:
                 out = target
             self._out = out
             self._out_t = t
-        elif math.isnan(self._out_t) and math.isfinite(t):  # the first time on the clock
-            self._out_t = t
+        elif (dt < 0.0 or math.isnan(self._out_t)) and math.isfinite(t):
+            self._out_t = t  # the first time on the clock, or back from the steps that had no usable time
         # every value is already of its field's type (floats from the gate and float(); bools): the tuple is
         # built directly, without the keyword binding of Command(...), which was a fifth of a stance step's own
         # time (measured: docs/control_measurements.md)
