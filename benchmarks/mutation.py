@@ -44,7 +44,7 @@ class Target:
 
 TARGETS = {
     "config_base": Target("src/obstacle_phase/config_base.py",
-                          ("tests/test_config_walk.py", "tests/test_config.py")),
+                          ("tests/test_config_base.py", "tests/test_config_walk.py", "tests/test_config.py")),
     "controller": Target("src/obstacle_phase/control/controller.py", ("tests/control/test_controller.py",)),
     "dtw": Target("src/obstacle_phase/phase/dtw.py",
                   ("tests/phase/test_dtw.py", "tests/phase/test_dtw_simd.py")),
