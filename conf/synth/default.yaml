@@ -416,3 +416,7 @@ solve:
   good_enough_cost_deg2: 25.0
   # iterations of each SLSQP start
   max_iterations: 40
+coupling:
+  lead_knee_on_lead_thigh: 0.95
+  trail_knee_on_lead_thigh: 0.97
+  trail_thigh_on_lead_thigh: 0.45

@@ -4,6 +4,19 @@
 
 XU_WORKBOOKS = P.xu_workbooks()
 
+
+def _realism_awinda_pairs():
+    from obstacle_phase.realimu.sessions import present_tests, session_files
+
+    a = CFG.awinda
+    tests = list(a.train_tests) + list(a.test_tests)
+    if not set(tests) <= set(present_tests(P.AWINDA_ROOT)):
+        return []
+    return session_files(P.AWINDA_ROOT, tests)
+
+
+REALISM_AWINDA_PAIRS = _realism_awinda_pairs()
+
 if XU_WORKBOOKS:
 
     rule realism:
@@ -15,6 +28,9 @@ if XU_WORKBOOKS:
             # the Kiel recording's three OMC files, when present: its crossing's swing durations, feet and
             # pelvis over the obstacle
             kiel=P.external_files(P.KIEL_ROOT, P.KIEL_OMC_GLOB),
+            # the Awinda laps' lead -> trail pairs (calibration and held-out sessions), when present: the
+            # coupling of the two crossing swings
+            awinda_pairs=REALISM_AWINDA_PAIRS,
         output:
             table=report(
                 P.REALISM_CSV, caption="../report/realism_table.rst", category="Tables"
@@ -37,6 +53,7 @@ if XU_WORKBOOKS:
             **stage(
                 "synth",
                 "plot",
+                "awinda",
                 data=["subjects"],
                 real=[k for k in section_dict(CFG, "real") if k.startswith("awinda_")],
             ),

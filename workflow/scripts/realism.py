@@ -52,6 +52,17 @@ def main(run):
         synth = synthetic_crossing_measures(synth_cfg, subjects, seed=run.seed)
         table = pd.concat([table, foot_rows(kiel_measures(motion), synth, synth_cfg.young_adult_clearance_share)],
                           ignore_index=True)
+    pairs = [str(f) for f in run.input.awinda_pairs]
+    if pairs:  # the two crossing swings' coupling against the Awinda lead -> trail pairs
+        from obstacle_phase.realimu.config import AwindaConfig
+        from obstacle_phase.synth.coupling import coupling_rows, real_pairs, synthetic_pairs
+
+        awinda_cfg = run.cfg("awinda", AwindaConfig)
+        root = Path(pairs[-1]).parents[2]  # <root>/Analysis/Setup/myIMUMappings.xml
+        real = real_pairs(root, awinda_cfg)
+        synth = synthetic_pairs(synth_cfg, subjects, run.seed, SYNTH_TRIALS_PER_SUBJECT)
+        table = pd.concat([table, coupling_rows(real, synth, awinda_cfg.train_tests, awinda_cfg.test_tests)],
+                          ignore_index=True)
     table.to_csv(run.output.table, index=False)
     plot_realism(curves, run.cfg("plot", PlotConfig), Path(run.output.png))
 

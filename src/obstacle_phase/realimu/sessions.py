@@ -157,7 +157,8 @@ class SwingEvent:
 
 def find_swings(angles: pd.DataFrame, cfg) -> list[SwingEvent]:
     """Every swing of both legs (thigh peaks), sorted by peak time."""
-    from obstacle_phase.sim.real import _peaks, swing_bounds
+    from obstacle_phase.swings import swing_bounds
+    from obstacle_phase.swings import thigh_peaks as _peaks
 
     t = angles["t_s"].to_numpy(float)
     rate = round(1.0 / float(np.median(np.diff(t))), 6)

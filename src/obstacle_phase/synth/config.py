@@ -81,6 +81,30 @@ class SolveConfig:
 
 
 @dataclass
+class CouplingConfig:
+    """How the two crossing swings of a trial go together: one factor, the lead thigh's gain draw (unit
+    normal), carried into the lead knee's and the trailing knee's and thigh's gain draws with these weights,
+    the rest of each one's unit variance drawn on its own (so every gain keeps its SD). The real lead -> trail
+    pairs (the Awinda laps' calibration recordings) show one such factor: the lead thigh, lead knee and
+    trailing knee peaks correlate 0.76-0.88 within a recording (docs/synth.md). The weights were chosen on
+    those recordings only (the held-out ones reported apart): the synthetic within-height correlations come
+    out at or below the real within-recording ones, never above."""
+
+    lead_knee_on_lead_thigh: float = param(
+        0.95, ge=-1.0, le=1.0,
+        doc="weight of the lead thigh's gain draw in the lead knee's")
+    trail_knee_on_lead_thigh: float = param(
+        0.97, ge=-1.0, le=1.0,
+        doc="weight of the lead thigh's gain draw in the trailing knee's")
+    trail_thigh_on_lead_thigh: float = param(
+        0.45, ge=-1.0, le=1.0,
+        doc="weight of the lead thigh's gain draw in the trailing thigh's")
+
+    def __post_init__(self) -> None:
+        validate(self, "synth.coupling")
+
+
+@dataclass
 class SynthConfig:
     trials_per_subject: int = param(
         24, ge=1, le=10000,
@@ -525,6 +549,8 @@ class SynthConfig:
         doc="time step of the internal simulation grid (markers and IMU are sampled from it)")
     #: the crossing swing's clearance solve
     solve: SolveConfig = field(default_factory=SolveConfig)
+    #: the trailing swing conditioned on the leading one
+    coupling: CouplingConfig = field(default_factory=CouplingConfig)
 
 
     def __post_init__(self) -> None:

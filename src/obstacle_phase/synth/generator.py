@@ -382,6 +382,21 @@ def _lead_landing_offset_mm(step_mm: float, cfg: SynthConfig, body: _Body,
     return _crossing_step_mm(hi, cfg, body, heel_rise_share)[1]
 
 
+def _coupled_z(crossing_z: dict, c) -> dict:
+    """The crossing swings' (knee gain, thigh gain, timing) draws with the coupling of ``c``
+    (:class:`~obstacle_phase.synth.config.CouplingConfig`): the lead thigh's draw is the shared factor, each
+    coupled draw its weight times that factor plus its own draw times what is left of a unit variance."""
+    w = {("lead", 0): c.lead_knee_on_lead_thigh, ("trail", 0): c.trail_knee_on_lead_thigh,
+         ("trail", 1): c.trail_thigh_on_lead_thigh}
+    if not any(w.values()):
+        return crossing_z
+    factor = crossing_z["lead"][1]
+    out = {k: v.copy() for k, v in crossing_z.items()}
+    for (kind, j), a in w.items():
+        out[kind][j] = a * factor + np.sqrt(1.0 - a * a) * crossing_z[kind][j]
+    return out
+
+
 def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body,
           lead_offset_change_mm: float = 0.0) -> dict:
     """Draw the trial's obstacle, placements and timing (all random choices of the model happen here).
@@ -398,6 +413,7 @@ def _plan(subject, cfg: SynthConfig, rng: np.random.Generator, body: _Body,
     share_jitter = rng.standard_normal(8) * cfg.keyframe_share_sd
     # the trailing and the lead swing's knee gain, thigh gain, timing shift
     crossing_z = {"trail": rng.standard_normal(3), "lead": rng.standard_normal(3)}
+    crossing_z = _coupled_z(crossing_z, cfg.coupling)
     # the trailing swing's duration factor (between-trial variability beyond speed and travel)
     trail_duration_z = float(rng.standard_normal())
 
