@@ -335,3 +335,17 @@ def test_an_xu_sheet_in_radians_is_refused(tmp_path):
     with pytest.raises(DataError, match=r"sheet 'knee_angle' column A: the cycle spans .*; expected at least 20 deg "
                                         r"over a gait cycle \(radians\?\)"):
         load_xu_swings(root)
+
+
+def test_an_awinda_export_in_g_is_refused(tmp_path):
+    path = _awinda(tmp_path)
+
+    def in_g(rows):
+        for r in rows:
+            r[1:4] = [f"{float(v) / 9.80665:.6f}" for v in r[1:4]]
+
+    _rewrite_rows(path, in_g)
+    with pytest.raises(RecordingError, match=r"columns Acc_X/Acc_Y/Acc_Z: median norm 1; expected about 9.81 .* "
+                                             r"\(exported in g\?\)") as exc:
+        read_awinda_txt(path)
+    _one_line(exc, path)

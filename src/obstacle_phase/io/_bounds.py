@@ -28,6 +28,9 @@ MAX_TIMESTAMP_S = 1.0e6
 MAX_ABS_ACC_MPS2 = 200.0
 #: an angular rate beyond this is no body segment (IMU gyro ranges are about +-35 rad/s, 2000 deg/s), rad/s
 MAX_GYRO_RADPS = 40.0
+#: the median accelerometer norm of a worn IMU (gravity dominates at walking pace) lies in this range, m/s^2:
+#: an export in g reads about 1
+ACC_MEDIAN_NORM_RANGE_MPS2 = (4.9, 19.6)
 #: an orientation that turns faster than this between two samples is no body segment (IMU gyro ranges are
 #: about +-35 rad/s; the fastest of the 48 real Awinda exports reaches 15 rad/s), rad/s
 MAX_ORIENTATION_RATE_RADPS = 40.0
@@ -160,3 +163,13 @@ def check_orientations(path, quat_wxyz: np.ndarray, t_s: np.ndarray, acc_mps2: n
                              f"quaternions' vertical is {ang:.0f} deg from the accelerometer's gravity in the "
                              f"quietest second; expected within {MAX_GRAVITY_ANGLE_DEG:g} deg (an inverted or "
                              "foreign orientation)")
+
+
+def check_gravity_units(path, acc_mps2: np.ndarray, columns) -> None:
+    """The accelerometer's median norm is about gravity in m/s^2 (:data:`ACC_MEDIAN_NORM_RANGE_MPS2`); an
+    export in g (median norm about 1) or in another unit is one line."""
+    norm = float(np.median(np.linalg.norm(np.asarray(acc_mps2, dtype=float), axis=1)))
+    lo, hi = ACC_MEDIAN_NORM_RANGE_MPS2
+    if not lo <= norm <= hi:
+        raise RecordingError(f"{path}: columns {'/'.join(columns)}: median norm {norm:.3g}; expected about 9.81 "
+                             f"(gravity, {lo:g}-{hi:g}) in m/s^2" + (" (exported in g?)" if 0.5 <= norm <= 2 else ""))

@@ -41,7 +41,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from obstacle_phase.io._bounds import MAX_ABS_ACC_MPS2, check_abs_bound, check_orientations
+from obstacle_phase.io._bounds import (
+    MAX_ABS_ACC_MPS2,
+    check_abs_bound,
+    check_gravity_units,
+    check_orientations,
+)
 from obstacle_phase.io._tables import angular_velocity_radps, find_columns, parse_table, rotations
 from obstacle_phase.io.recording import RecordingError
 
@@ -151,6 +156,7 @@ def read_awinda_txt(path: str | os.PathLike, rate_hz: float | None = None,
     quat = quat / norm[:, None]
     acc = values[:, [idx["Acc_X"], idx["Acc_Y"], idx["Acc_Z"]]]
     check_abs_bound(path, acc, MAX_ABS_ACC_MPS2, "an acceleration in m/s^2", line_nos, ["Acc_X", "Acc_Y", "Acc_Z"])
+    check_gravity_units(path, acc, ["Acc_X", "Acc_Y", "Acc_Z"])
     t_s = (counter - counter[0]) / rate
     check_orientations(path, quat, t_s, acc, line_nos, rate)
     dev = header.get("DeviceId") or device_id_from_name(path) or path.stem

@@ -36,7 +36,13 @@ from pathlib import Path
 import numpy as np
 
 from obstacle_phase.errors import RecordingError
-from obstacle_phase.io._bounds import MAX_ABS_ACC_MPS2, MAX_GYRO_RADPS, check_abs_bound, check_orientations
+from obstacle_phase.io._bounds import (
+    MAX_ABS_ACC_MPS2,
+    MAX_GYRO_RADPS,
+    check_abs_bound,
+    check_gravity_units,
+    check_orientations,
+)
 from obstacle_phase.io._tables import angular_velocity_radps, find_columns, parse_table
 from obstacle_phase.io.config import ImportConfig
 from obstacle_phase.io.recording import ImuSamples
@@ -241,6 +247,7 @@ def read_xsens(path: str | os.PathLike, config: ImportConfig | None = None) -> X
             quat = estimate_orientation(t_s, acc, gyr, config)
             orientation = "ahrs:madgwick"
 
+    check_gravity_units(path, acc, ["Acc_X", "Acc_Y", "Acc_Z"])
     gyro_source = "file"
     if gyr is None:
         gyr = angular_velocity_radps(quat, t_s)
