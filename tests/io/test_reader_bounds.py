@@ -349,3 +349,24 @@ def test_an_awinda_export_in_g_is_refused(tmp_path):
                                              r"\(exported in g\?\)") as exc:
         read_awinda_txt(path)
     _one_line(exc, path)
+
+
+def test_an_xsens_rate_that_puts_samples_past_1e6_s_is_one_line(tmp_path):
+    src = FIXTURES / "xsens_mtmanager_old.csv"  # a counter and the header's rate, no SampleTimeFine
+    path = tmp_path / src.name
+    path.write_text(src.read_text().replace("// Sample rate: 120.0Hz", "// Sample rate: 1e-6Hz"))
+    with pytest.raises(RecordingError, match=r"expected a time within \+-1e\+06 s of the first sample") as exc:
+        read_xsens(path)
+    _one_line(exc, path)
+
+
+def test_a_mocap_time_beyond_1e6_s_is_one_line(tmp_path):
+    from obstacle_phase.io.config import ImportConfig
+    from obstacle_phase.io.markers import mocap_from_arrays
+
+    d = read_trc(_trc(tmp_path / "walk.trc"))
+    labels = list(d.markers.names)
+    with pytest.raises(RecordingError, match=r"frame 0: time 2e\+10 s .*expected a time within") as exc:
+        mocap_from_arrays(d.markers.t_s + 2e10, labels, d.markers.xyz_mm, 1.0, 60.0, ImportConfig(),
+                          tmp_path / "walk.c3d")
+    _one_line(exc, tmp_path / "walk.c3d")

@@ -109,6 +109,14 @@ def detect_vertical_axis(xyz_mm: np.ndarray, path: Path) -> str:
 def mocap_from_arrays(t_s: np.ndarray, labels: list[str], xyz: np.ndarray, factor_mm: float, rate_hz: float,
                       config: ImportConfig, path: Path) -> MocapData:
     """Canonical :class:`MocapData` from a file's labels and (F, L, 3) positions in the file's unit."""
+    from obstacle_phase.io._bounds import MAX_TIMESTAMP_S
+
+    t = np.asarray(t_s, dtype=float)
+    late = ~(np.abs(t) <= MAX_TIMESTAMP_S)
+    if late.any():
+        i = int(np.flatnonzero(late)[0])
+        raise RecordingError(f"{path}: frame {i}: time {t[i]:.6g} s (rate {rate_hz:g} Hz); expected a time within "
+                             f"+-{MAX_TIMESTAMP_S:g} s (check the rate and the first frame number)")
     cols = map_markers(labels, config, path)
     xyz_mm = np.asarray(xyz, dtype=float)[:, cols, :] * factor_mm
     raw = np.asarray(xyz, dtype=float)[:, cols, :]

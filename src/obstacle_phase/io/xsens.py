@@ -39,6 +39,7 @@ from obstacle_phase.errors import RecordingError
 from obstacle_phase.io._bounds import (
     MAX_ABS_ACC_MPS2,
     MAX_GYRO_RADPS,
+    MAX_TIMESTAMP_S,
     check_abs_bound,
     check_gravity_units,
     check_orientations,
@@ -206,6 +207,10 @@ def read_xsens(path: str | os.PathLike, config: ImportConfig | None = None) -> X
     t_s, rate = _timestamps(path, columns, values, rate, line_nos, config.imu_rate_hz)
     if not (math.isfinite(rate) and rate > 0):
         raise RecordingError(f"{path}: rate: expected a rate > 0 Hz from the header or SampleTimeFine, got {rate}")
+    if not np.all(np.abs(t_s) <= MAX_TIMESTAMP_S):
+        k = int(np.flatnonzero(~(np.abs(t_s) <= MAX_TIMESTAMP_S))[0])
+        raise RecordingError(f"{path}: line {line_nos[k]}: time {t_s[k]:.6g} s at {rate:g} Hz; expected a time within "
+                             f"+-{MAX_TIMESTAMP_S:g} s of the first sample (check the rate)")
     acc = _required(path, columns, values, ("Acc_X", "Acc_Y", "Acc_Z"), line_nos, "acceleration in m/s^2")
     check_abs_bound(path, acc, MAX_ABS_ACC_MPS2, "an acceleration in m/s^2", line_nos, ["Acc_X", "Acc_Y", "Acc_Z"])
     has_quat = any(find_columns(columns, names) is not None for names in _QUAT_SETS)
