@@ -88,25 +88,26 @@ coarse_points: 12
 rescan_cost_deg: 1.0
 # heuristic: at most this many DTW evaluations per update
 max_evaluations: 80
-# onset (obstacle_phase.phase.onset) = the smoothed thigh has stayed this much above the running minimum of
-# the smoothed thigh, and rising, for onset_confirm_s seconds
-onset_rise_deg: 0.2
-# ... and at least this many times the standard deviation of the smoothed level (noise estimated from the pre-
-# onset samples)
-onset_noise_factor: 2.0
-# the onset condition must hold this long, seconds (one sample suffices at rates below 1 / this)
-onset_confirm_s: 0.01
-# time constant of the causal exponentially weighted local linear fit the detector smooths with, s
-onset_smooth_s: 0.015
-# the fitted slope must exceed this (deg/s) ...
-onset_min_slope_deg_s: 0.0
-# ... and this many standard deviations of the fitted slope (0: no noise term)
-onset_slope_noise_factor: 3.0
-# a second, faster fit (time constant, s) whose slope counts when it exceeds onset_fast_slope_noise_factor of
-# its own standard deviations: the slow fit's slope lags a curved rise by 2 onset_smooth_s
-onset_fast_smooth_s: 0.005
-# see onset_fast_smooth_s
-onset_fast_slope_noise_factor: 4.0
+onset:
+  # onset (obstacle_phase.phase.onset) = the smoothed thigh has stayed this much above the running minimum of
+  # the smoothed thigh, and rising, for confirm_s seconds
+  rise_deg: 0.2
+  # ... and at least this many times the standard deviation of the smoothed level (noise estimated from the
+  # pre-onset samples)
+  noise_factor: 2.0
+  # the onset condition must hold this long, seconds (one sample suffices at rates below 1 / this)
+  confirm_s: 0.01
+  # time constant of the causal exponentially weighted local linear fit the detector smooths with, s
+  smooth_s: 0.015
+  # the fitted slope must exceed this (deg/s) ...
+  min_slope_deg_s: 0.0
+  # ... and this many standard deviations of the fitted slope (0: no noise term)
+  slope_noise_factor: 3.0
+  # a second, faster fit (time constant, s) whose slope counts when it exceeds fast_slope_noise_factor of its
+  # own standard deviations: the slow fit's slope lags a curved rise by 2 smooth_s
+  fast_smooth_s: 0.005
+  # see fast_smooth_s
+  fast_slope_noise_factor: 4.0
 # a new lower minimum this far below the swing's start before restart_max_progress restarts the swing (a false
 # onset), degrees
 restart_drop_deg: 0.5

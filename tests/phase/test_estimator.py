@@ -47,7 +47,7 @@ def test_progress_is_zero_before_onset_and_onset_is_found_within_a_few_percent(e
     pre = tp == 0
     assert np.all(r["progress"][pre] == 0.0)
     first = int(np.argmax(r["onset"]))
-    # the thigh must rise by onset_rise_deg from a zero-velocity minimum: a delay of a few samples
+    # the thigh must rise by onset.rise_deg from a zero-velocity minimum: a delay of a few samples
     assert 0 < tp[first] < 0.05
     assert not r["onset"][:first].any()
 

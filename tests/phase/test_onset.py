@@ -121,9 +121,9 @@ def test_onset_on_a_noisy_swing_within_the_slope_bound(sigma_deg):
         tc = np.arange(T0_S, T0_S + prof.duration_s, 1e-3)
         slope = np.gradient(prof.thigh_at((tc - T0_S) / prof.duration_s), tc)
         sigma_b = sigma_deg * math.sqrt(var_b)
-        thr = max(c.onset_min_slope_deg_s, c.onset_slope_noise_factor * sigma_b) + sigma_b
+        thr = max(c.onset.min_slope_deg_s, c.onset.slope_noise_factor * sigma_b) + sigma_b
         t_s = float(tc[np.argmax(slope > thr)] - T0_S)
-        bound = t_s + 2 * c.onset_smooth_s + c.onset_confirm_s + 2 / rate
+        bound = t_s + 2 * c.onset.smooth_s + c.onset.confirm_s + 2 / rate
         assert conf - T0_S <= bound, f"profile {i}: delay {conf - T0_S:.3f} s > bound {bound:.3f} s"
         assert abs(d.min_t - T0_S) < 0.1 * prof.duration_s, "the swing starts near the minimum"
     assert false <= 1

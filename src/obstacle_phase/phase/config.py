@@ -58,6 +58,34 @@ _MAX_N = 100000
 
 
 @dataclass
+class OnsetConfig:
+    """The swing onset detector (``obstacle_phase.phase.onset``, section ``phase.onset``), shared by every method."""
+
+    rise_deg: float = param(0.2, doc="onset (obstacle_phase.phase.onset) = the smoothed thigh has stayed "
+                            "this much above the running minimum of the smoothed thigh, and rising, for "
+                            "confirm_s seconds", gt=0.0, le=180.0)
+    noise_factor: float = param(2.0, doc="... and at least this many times the standard deviation of the "
+                                "smoothed level (noise estimated from the pre-onset samples)", ge=0.0,
+                                le=1e6)
+    confirm_s: float = param(0.01, doc="the onset condition must hold this long, seconds (one sample "
+                             "suffices at rates below 1 / this)", ge=0.0, le=60.0)
+    smooth_s: float = param(0.015, doc="time constant of the causal exponentially weighted local linear "
+                            "fit the detector smooths with, s", gt=0.0, le=60.0)
+    min_slope_deg_s: float = param(0.0, doc="the fitted slope must exceed this (deg/s) ...", ge=0.0,
+                                   le=1e6)
+    slope_noise_factor: float = param(3.0, doc="... and this many standard deviations of the fitted "
+                                      "slope (0: no noise term)", ge=0.0, le=1e6)
+    fast_smooth_s: float = param(0.005, doc="a second, faster fit (time constant, s) whose slope counts "
+                                 "when it exceeds fast_slope_noise_factor of its own standard "
+                                 "deviations: the slow fit's slope lags a curved rise by 2 smooth_s",
+                                 gt=0.0, le=60.0)
+    fast_slope_noise_factor: float = param(4.0, doc="see fast_smooth_s", ge=0.0, le=1e6)
+
+    def __post_init__(self) -> None:
+        validate(self, "phase.onset")
+
+
+@dataclass
 class TrackerConfig:
     """The progress tracker (``obstacle_phase.phase.tracker``, section ``phase.tracker``; docs/notes/tracker.md
     for the measurements)."""
@@ -197,25 +225,7 @@ class PhaseConfig:
                                  le=_MAX_N)
 
     # --- swing onset and stream hygiene ---
-    onset_rise_deg: float = param(0.2, doc="onset (obstacle_phase.phase.onset) = the smoothed thigh has stayed "
-                                  "this much above the running minimum of the smoothed thigh, and rising, for "
-                                  "onset_confirm_s seconds", gt=0.0, le=180.0)
-    onset_noise_factor: float = param(2.0, doc="... and at least this many times the standard deviation of the "
-                                      "smoothed level (noise estimated from the pre-onset samples)", ge=0.0,
-                                      le=1e6)
-    onset_confirm_s: float = param(0.01, doc="the onset condition must hold this long, seconds (one sample "
-                                   "suffices at rates below 1 / this)", ge=0.0, le=60.0)
-    onset_smooth_s: float = param(0.015, doc="time constant of the causal exponentially weighted local linear "
-                                  "fit the detector smooths with, s", gt=0.0, le=60.0)
-    onset_min_slope_deg_s: float = param(0.0, doc="the fitted slope must exceed this (deg/s) ...", ge=0.0,
-                                         le=1e6)
-    onset_slope_noise_factor: float = param(3.0, doc="... and this many standard deviations of the fitted "
-                                            "slope (0: no noise term)", ge=0.0, le=1e6)
-    onset_fast_smooth_s: float = param(0.005, doc="a second, faster fit (time constant, s) whose slope counts "
-                                       "when it exceeds onset_fast_slope_noise_factor of its own standard "
-                                       "deviations: the slow fit's slope lags a curved rise by 2 onset_smooth_s",
-                                       gt=0.0, le=60.0)
-    onset_fast_slope_noise_factor: float = param(4.0, doc="see onset_fast_smooth_s", ge=0.0, le=1e6)
+    onset: OnsetConfig = field(default_factory=OnsetConfig)
     restart_drop_deg: float = param(0.5, doc="a new lower minimum this far below the swing's start before "
                                     "restart_max_progress restarts the swing (a false onset), degrees", gt=0.0,
                                     le=180.0)
@@ -254,7 +264,8 @@ class PhaseConfig:
     tracker: TrackerConfig = field(default_factory=TrackerConfig)
 
     #: flat names of earlier versions -> their nested place (refused with the new name: config_base.renamed)
-    RENAMED_PREFIXES: ClassVar[dict[str, str]] = {"phase.tracker_": "phase.tracker."}
+    RENAMED_PREFIXES: ClassVar[dict[str, str]] = {"phase.tracker_": "phase.tracker.",
+                                                  "phase.onset_": "phase.onset."}
 
     def __post_init__(self) -> None:
         s = "phase"

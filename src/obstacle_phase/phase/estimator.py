@@ -42,7 +42,7 @@ What each parameter does (fields of :class:`PhaseConfig`; why each value, by mea
   ``rescan_cost_deg``, then a compass search from ``sy_step`` (first updates) or ``sy_track_step`` down to
   ``sy_min_step``, each candidate's window tied to its own match (``tie_iterations``), at most
   ``max_evaluations`` passes; the grid: steps ``sy_grid_step``, ``sx_grid_step_samples``, ``ty_grid_points``.
-- Onset (:mod:`obstacle_phase.phase.onset`): ``onset_*`` fields; a false onset restarts the search when the
+- Onset (:mod:`obstacle_phase.phase.onset`): the ``onset`` section; a false onset restarts the search when the
   recent samples fall ``restart_drop_deg`` (or the noise level) below the start before progress
   ``restart_max_progress``.
 - Samples and timestamps: ``max_abs_thigh_deg``, ``max_gap_s``, ``max_forward_gap_s``,
@@ -65,8 +65,8 @@ Where this departs from the paper or METHOD (METHOD is followed where the two di
   the last best end predicted forward at constant speed.
 - Case 2's x runs l1 + 1 .. 2 toward the sequence (so T_lin meets it at b); the paper does not say.
 - Swing onset (METHOD: "the trailing thigh starts to rise from its minimum"): confirmed when the thigh has
-  stayed ``max(onset_rise_deg, onset_noise_factor sigma)`` above its running minimum for
-  ``onset_confirm_s`` seconds, sigma estimated online (:mod:`obstacle_phase.phase.onset`); CS starts at
+  stayed ``max(onset.rise_deg, onset.noise_factor sigma)`` above its running minimum for
+  ``onset.confirm_s`` seconds, sigma estimated online (:mod:`obstacle_phase.phase.onset`); CS starts at
   the minimum sample, so the delay costs a few updates at progress 0 (the worst updates of the exact case,
   3-5 %), never a shifted CS. A fall of the recent samples well below the start early in the swing restarts
   the search (a false onset).

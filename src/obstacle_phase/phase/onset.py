@@ -47,6 +47,8 @@ from __future__ import annotations
 import math
 from dataclasses import fields
 
+from obstacle_phase.phase.config import OnsetConfig
+
 #: codes returned by :meth:`OnsetDetector.step`
 NEW_MIN, PENDING, ONSET = 0, 1, 2
 
@@ -60,9 +62,7 @@ _MAX_ABS_DEG = 1e6
 
 
 def _config_default(name: str):
-    from obstacle_phase.phase.config import PhaseConfig
-
-    return {f.name: f.default for f in fields(PhaseConfig)}[name]
+    return {f.name: f.default for f in fields(OnsetConfig)}[name]
 
 
 class _EwLinearFit:
@@ -135,17 +135,17 @@ class OnsetDetector:
     Parameters
     ----------
     rise_deg
-        Smallest rise of the smoothed level above its running minimum, degrees (``onset_rise_deg``).
+        Smallest rise of the smoothed level above its running minimum, degrees (``onset.rise_deg``).
     noise_factor
         The rise must also exceed this many standard deviations of the smoothed level
-        (``onset_noise_factor``).
+        (``onset.noise_factor``).
     confirm_samples
         Accepted for the existing positional call sites and ignored: confirmation is in seconds
         (``confirm_s``) so that it does not depend on the rate.
     confirm_s, smooth_s, min_slope_deg_s, slope_noise_factor, fast_smooth_s, fast_slope_noise_factor
-        ``onset_confirm_s``, ``onset_smooth_s``, ``onset_min_slope_deg_s``, ``onset_slope_noise_factor``,
-        ``onset_fast_smooth_s``, ``onset_fast_slope_noise_factor`` of
-        :class:`obstacle_phase.phase.config.PhaseConfig`; ``None`` takes that field's default.
+        ``onset.confirm_s``, ``onset.smooth_s``, ``onset.min_slope_deg_s``, ``onset.slope_noise_factor``,
+        ``onset.fast_smooth_s``, ``onset.fast_slope_noise_factor`` of
+        :class:`obstacle_phase.phase.config.OnsetConfig`; ``None`` takes that field's default.
 
     Attributes
     ----------
@@ -165,23 +165,23 @@ class OnsetDetector:
         self.rise_deg = float(rise_deg)
         self.noise_factor = float(noise_factor)
         self.confirm_samples = confirm_samples  # unused, see the class docstring
-        self.confirm_s = pick(confirm_s, "onset_confirm_s")
-        self.smooth_s = pick(smooth_s, "onset_smooth_s")
-        self.min_slope_deg_s = pick(min_slope_deg_s, "onset_min_slope_deg_s")
-        self.slope_noise_factor = pick(slope_noise_factor, "onset_slope_noise_factor")
-        self.fast_smooth_s = pick(fast_smooth_s, "onset_fast_smooth_s")
-        self.fast_slope_noise_factor = pick(fast_slope_noise_factor, "onset_fast_slope_noise_factor")
+        self.confirm_s = pick(confirm_s, "confirm_s")
+        self.smooth_s = pick(smooth_s, "smooth_s")
+        self.min_slope_deg_s = pick(min_slope_deg_s, "min_slope_deg_s")
+        self.slope_noise_factor = pick(slope_noise_factor, "slope_noise_factor")
+        self.fast_smooth_s = pick(fast_smooth_s, "fast_smooth_s")
+        self.fast_slope_noise_factor = pick(fast_slope_noise_factor, "fast_slope_noise_factor")
         self._fit = _EwLinearFit(self.smooth_s)
         self._fast = _EwLinearFit(self.fast_smooth_s)
         self.reset()
 
     @classmethod
     def from_config(cls, c) -> OnsetDetector:
-        """The detector of a :class:`~obstacle_phase.phase.config.PhaseConfig` (every onset field)."""
-        return cls(c.onset_rise_deg, c.onset_noise_factor, confirm_s=c.onset_confirm_s,
-                   smooth_s=c.onset_smooth_s, min_slope_deg_s=c.onset_min_slope_deg_s,
-                   slope_noise_factor=c.onset_slope_noise_factor, fast_smooth_s=c.onset_fast_smooth_s,
-                   fast_slope_noise_factor=c.onset_fast_slope_noise_factor)
+        """The detector of a :class:`~obstacle_phase.phase.config.PhaseConfig` (its ``onset`` section)."""
+        o = c.onset
+        return cls(o.rise_deg, o.noise_factor, confirm_s=o.confirm_s, smooth_s=o.smooth_s,
+                   min_slope_deg_s=o.min_slope_deg_s, slope_noise_factor=o.slope_noise_factor,
+                   fast_smooth_s=o.fast_smooth_s, fast_slope_noise_factor=o.fast_slope_noise_factor)
 
     @property
     def level_deg(self) -> float:
