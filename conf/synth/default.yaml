@@ -417,6 +417,9 @@ solve:
   # iterations of each SLSQP start
   max_iterations: 40
 coupling:
+  # weight of the lead thigh's gain draw in the lead knee's
   lead_knee_on_lead_thigh: 0.95
+  # weight of the lead thigh's gain draw in the trailing knee's
   trail_knee_on_lead_thigh: 0.97
+  # weight of the lead thigh's gain draw in the trailing thigh's
   trail_thigh_on_lead_thigh: 0.45
