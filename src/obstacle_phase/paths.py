@@ -183,3 +183,24 @@ def real_headline_inputs() -> dict[str, str]:
     if awinda_files():
         out["real_imu_table"] = REAL_IMU_TABLE
     return out
+
+
+# the real-IMU system on the Awinda laps (workflow/rules/awinda.smk; docs/awinda.md)
+AWINDA_DIR = f"{RESULTS}/awinda"
+#: one side of the subject split (wildcard ``side``: train / test): every named test's angles, pairs, strides
+AWINDA_SESSIONS = f"{AWINDA_DIR}/data/{{side}}/sessions.parquet"
+AWINDA_PAIRS = f"{AWINDA_DIR}/data/{{side}}/pairs.csv"
+AWINDA_LEVEL = f"{AWINDA_DIR}/data/{{side}}/level.csv"
+AWINDA_GA_HISTORY = f"{AWINDA_DIR}/ga/history.csv"
+AWINDA_GA_BEST = f"{AWINDA_DIR}/ga/best_genome.yaml"
+AWINDA_MODEL = f"{AWINDA_DIR}/model/seed{{model_seed}}/model.pt"
+AWINDA_TABLES = f"{AWINDA_DIR}/tables"
+AWINDA_FIGURES = f"{AWINDA_DIR}/figures"
+AWINDA_OUTPUTS = {
+    "headline": f"{AWINDA_TABLES}/headline.csv", "headline_md": f"{AWINDA_TABLES}/headline.md",
+    "angle_accuracy": f"{AWINDA_TABLES}/angle_accuracy.csv", "rate_accuracy": f"{AWINDA_TABLES}/rate_accuracy.csv",
+    "noise_sweep": f"{AWINDA_TABLES}/noise_sweep.csv", "noise_summary": f"{AWINDA_TABLES}/noise_summary.csv",
+    "trigger": f"{AWINDA_TABLES}/trigger_counts.csv", "pairs": f"{AWINDA_TABLES}/pairs.csv",
+    "fig5": f"{AWINDA_FIGURES}/fig5_prediction.png", "fig6": f"{AWINDA_FIGURES}/fig6_noise.png",
+    "rate_fig": f"{AWINDA_FIGURES}/rate_accuracy.png",
+}

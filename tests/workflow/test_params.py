@@ -19,15 +19,16 @@ from obstacle_phase.workflow_io import snakefile_job
 REPO = Path(__file__).resolve().parents[2]
 SCRIPTS = sorted((REPO / "workflow" / "scripts").glob("*.py"))
 WILDCARDS = {"noise_chunk": {"chunk": "0"}, "real_chunk": {"chunk": "0"}, "train": {"model_seed": "0"},
-             "export_onnx": {"model_seed": "0"}}
+             "export_onnx": {"model_seed": "0"}, "awinda_data": {"side": "train"},
+             "awinda_train": {"model_seed": "0"}}
 BASE = ["experiment=quick"]
 PLOT_RULES = {"fig3", "fig5", "ga_history", "fig_rate", "fig6", "fig_noise_baselines"}
 
 #: a field of each section -> the rules that read it
 READERS = {
-    "paper.noise_progress_rmse_max=0.03": {"headline"},
-    "paper.rate_accuracy=0.99": {"headline"},
-    "paper.knee_r=0.9": {"evaluate", "headline"},
+    "paper.noise_progress_rmse_max=0.03": {"headline", "awinda_eval"},
+    "paper.rate_accuracy=0.99": {"headline", "awinda_eval"},
+    "paper.knee_r=0.9": {"evaluate", "headline", "awinda_eval"},
     "noise.inset_sigma_deg=2.0": {"noise_inset"},
     "noise.tolerance=0.04": {"noise_chunk", "noise_sweep", "headline"},
     "noise.rate_hz=100": {"noise_chunk", "noise_inset"},
@@ -41,17 +42,24 @@ READERS = {
     "segment.pre_fraction=0.25": {"segment", "ga_search"},
     "segment.test_fraction=0.3": {"segment"},
     "train.n_seeds=3": set(),  # how many train jobs there are: read by the Snakefile, no script
-    "train.learning_rate=0.002": {"ga_search", "train"},
-    "ga.mutation_rate=0.2": {"ga_search"},
-    "model.seq_length=16": {"ga_search", "train"},
-    "phase.n=30": {"ga_search", "rate_sim", "noise_chunk", "noise_inset", "real_chunk", "real_imu"},
+    "train.learning_rate=0.002": {"ga_search", "train", "awinda_ga", "awinda_train"},
+    "ga.mutation_rate=0.2": {"ga_search", "awinda_ga"},
+    "model.seq_length=16": {"ga_search", "train", "awinda_ga", "awinda_train"},
+    "phase.n=30": {"ga_search", "rate_sim", "noise_chunk", "noise_inset", "real_chunk", "real_imu", "awinda_ga",
+                   "awinda_eval"},
     "real.rates_hz=[25.0]": {"real_chunk", "real_phase"},
     "real.perturb_timing_sd=0.05": {"real_chunk"},
     "real.awinda_pass_gap_s=3.0": {"real_imu"},
     "real.awinda_trail_max_delay_s=1.0": {"real_imu"},
     "real.tolerance=0.04": {"real_chunk", "real_phase", "real_imu"},
+    # the headline names the held-out tests; with the dataset present awinda_data[test]'s `tests` param changes too
+    "awinda.test_tests=[\"Test 10\"]": {"awinda_eval"},
+    "awinda.zupt_window_s=0.2": {"awinda_data", "awinda_ga", "awinda_train", "awinda_eval"},
+    "awinda.ga_population=4": {"awinda_ga"},
+    "awinda.noise_seeds=1": {"awinda_eval"},
     "plot.dpi=99": PLOT_RULES | {"real_fig", "realism"},
-    "seed=1": {"synthesize", "segment", "ga_search", "train", "noise_chunk", "noise_inset", "real_chunk", "realism"},
+    "seed=1": {"synthesize", "segment", "ga_search", "train", "noise_chunk", "noise_inset", "real_chunk", "realism",
+               "awinda_ga", "awinda_train", "awinda_eval"},
 }
 
 
@@ -93,5 +101,6 @@ def test_a_field_changes_the_params_of_exactly_its_readers(root, base_params, ov
 def test_every_rule_seen(base_params):
     assert {"synthesize", "angles", "segment", "ga_search", "train", "predict", "evaluate", "rate_sim",
             "noise_chunk", "noise_sweep", "noise_inset", "headline", *PLOT_RULES} <= set(base_params)
-    assert "paper" not in {k for r, p in base_params.items() if r not in ("evaluate", "headline") for k in p}
+    assert "paper" not in {k for r, p in base_params.items() if r not in ("evaluate", "headline", "awinda_eval")
+                           for k in p}
     assert base_params["ga_search"]["checkpoint_dir"] == P.GA_CHECKPOINT_DIR

@@ -25,7 +25,8 @@ REPO = Path(__file__).resolve().parents[2]
 SCRIPTS = sorted((REPO / "workflow" / "scripts").glob("*.py"))
 #: wildcard values for the rules that have wildcards
 WILDCARDS = {"noise_chunk": {"chunk": "1"}, "real_chunk": {"chunk": "1"}, "train": {"model_seed": "0"},
-             "export_onnx": {"model_seed": "0"}}
+             "export_onnx": {"model_seed": "0"}, "awinda_data": {"side": "train"},
+             "awinda_train": {"model_seed": "0"}}
 
 
 def _stage_main_calls(path: Path) -> list[ast.Call]:

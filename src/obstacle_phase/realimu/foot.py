@@ -23,6 +23,8 @@ The project's own ZUPT detector and integrator (the synthetic pipeline's) do the
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from obstacle_phase.errors import DataError
@@ -80,6 +82,24 @@ def stride_peaks_mm(height_mm: np.ndarray, stance: np.ndarray) -> list[tuple[int
 
     runs = _runs(np.asarray(stance, bool))
     out = []
-    for (_, e0), (s1, _) in zip(runs, runs[1:]):
+    for (_, e0), (s1, _) in itertools.pairwise(runs):
         out.append((e0 - 1, s1, float(np.max(height_mm[e0 - 1:s1 + 1]))))
     return out
+
+
+def stride_closure_mm(t_s, acc_vertical_mps2, stance) -> np.ndarray:
+    """Per stride: the height (mm) the ZUPT-corrected velocity integrates to at the next stance, before the
+    per-stride linear height correction removes it (0 for a perfect sensor on level ground): the drift."""
+    from obstacle_phase.kinematics import _cumtrapz, _runs
+
+    t = np.asarray(t_s, float)
+    a = np.asarray(acc_vertical_mps2, float)
+    runs = _runs(np.asarray(stance, bool))
+    out = []
+    for (_, e0), (s1, _) in itertools.pairwise(runs):
+        tt = t[e0 - 1:s1 + 1]
+        frac = (tt - tt[0]) / (tt[-1] - tt[0])
+        v = _cumtrapz(a[e0 - 1:s1 + 1], tt)
+        v -= v[-1] * frac
+        out.append(1000.0 * _cumtrapz(v, tt)[-1])
+    return np.asarray(out)

@@ -8,7 +8,7 @@ read.
 
 Pairs (:func:`detect_pairs`) come from the angles, not from the Dot labels (about 1 s off): every swing of
 either leg is a thigh peak (prominence ``awinda.swing_prominence_deg``) with its Xu-style bounds
-(:func:`obstacle_phase.sim.real.swing_bounds`: onset at the thigh minimum before the peak, end at the first
+(:func:`obstacle_phase.swings.swing_bounds`: onset at the thigh minimum before the peak, end at the first
 knee minimum after the knee's peak). A swing **leads** when its thigh peak exceeds
 ``lead_thigh_peak_min_deg`` and its knee ``lead_knee_peak_min_deg``; the **trailing** swing is the very next
 swing of either leg when it is the other leg's, comes ``trail_delay_s_min``..``trail_delay_s_max`` after it
@@ -157,8 +157,7 @@ class SwingEvent:
 
 def find_swings(angles: pd.DataFrame, cfg) -> list[SwingEvent]:
     """Every swing of both legs (thigh peaks), sorted by peak time."""
-    from obstacle_phase.swings import swing_bounds
-    from obstacle_phase.swings import thigh_peaks as _peaks
+    from obstacle_phase.swings import swing_bounds, thigh_peaks
 
     t = angles["t_s"].to_numpy(float)
     rate = round(1.0 / float(np.median(np.diff(t))), 6)
@@ -168,7 +167,7 @@ def find_swings(angles: pd.DataFrame, cfg) -> list[SwingEvent]:
         th = angles[f"{leg}_thigh_deg"].to_numpy(float)
         kn = angles[f"{leg}_knee_deg"].to_numpy(float)
         prev_end = -1
-        for p in _peaks(th, rate, cfg.swing_prominence_deg):
+        for p in thigh_peaks(th, rate, cfg.swing_prominence_deg):
             onset, k_peak, end = swing_bounds(th, kn, int(p), w)
             out.append(SwingEvent(leg, prev_end, onset, k_peak, int(p), end, float(th[p]), float(kn[k_peak])))
             prev_end = end
