@@ -157,5 +157,5 @@ def write_session(root: Path, test: str, n_blocks: int = 3, seed: int = 0, rate_
         lines = [_HEADER.format(dev=dev)]
         lines += [f"{int(c):05d}\t" + "\t".join(f"{v:.6f}" for v in (*a, *qq)) + "\n"
                   for c, a, qq in zip(counter, acc, q)]
-        (folder / f"MT_2026-06-24_11h03_01210270-000-000_{dev}.txt").write_text("".join(lines))
+        (folder / f"MT_2000-01-01_00h00_00000000-000-000_{dev}.txt").write_text("".join(lines))
     return swings, t, sig

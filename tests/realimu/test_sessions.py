@@ -1,6 +1,7 @@
 """Lead -> trail pair detection and the subject split on constructed sessions (no real data)."""
 
 import logging
+from pathlib import Path
 
 import pytest
 
@@ -69,13 +70,21 @@ def test_pairs_table_columns_and_durations():
     assert len(lv) > 10 and (lv["thigh_peak_deg"] < 45).all()
 
 
-def _folders(tmp_path, names):
+def _folders(tmp_path, names, pinned=()):
+    """Test folders below a dataset root; those in ``pinned`` hold one file the registry pins (by its path:
+    the contents are the registry's verification, not the split's)."""
+    from obstacle_phase.datasets.registry import DATASETS
+
+    root = tmp_path / "awinda-obstacle-laps"
+    pins = {Path(f.path).parts[2]: f.path for f in DATASETS["awinda-obstacle-laps"].files
+            if f.path.startswith("Data/Awinda IMUs/")}
     for n in names:
-        d = tmp_path / "Data" / "Awinda IMUs" / n
+        d = root / "Data" / "Awinda IMUs" / n
         d.mkdir(parents=True)
-        (d / "MT_x_00B4AB2B.txt").write_text("")
-    (tmp_path / "Data" / "Awinda IMUs" / "Test 99").mkdir()  # no exports: not a session
-    return tmp_path
+        rel = pins[n] if n in pinned else f"Data/Awinda IMUs/{n}/MT_x_00B4AB2B.txt"
+        (root / rel).write_text("")
+    (root / "Data" / "Awinda IMUs" / "Test 99").mkdir()  # no exports: not a session
+    return root
 
 
 def test_split_refuses_an_absent_test(tmp_path):
@@ -87,14 +96,14 @@ def test_split_refuses_an_absent_test(tmp_path):
 
 
 def test_split_warns_once_per_unpinned_named_folder_and_ignores_unnamed(tmp_path, caplog):
-    root = _folders(tmp_path, ["Test 4", "Test 6", "Test 9", "Test 12"])
+    root = _folders(tmp_path, ["Test 4", "Test 6", "Test 9", "Test 12"], pinned=("Test 4", "Test 9"))
     cfg = AwindaConfig(train_tests=["Test 4", "Test 6"], test_tests=["Test 9"])
     with caplog.at_level(logging.WARNING):
         sp = resolve_split(root, cfg)
     assert sp.train == ("Test 4", "Test 6") and sp.test == ("Test 9",)
-    assert sp.unverified == ("Test 6", "Test 9")  # the registry pins Test 4 only
+    assert sp.unverified == ("Test 6",)  # its file is not one the registry pins
     lines = [r.getMessage() for r in caplog.records]
-    assert len(lines) == 2 and all("unverified" in m for m in lines)
+    assert len(lines) == 1 and "Test 6: unverified" in lines[0]
     assert "Test 12" not in sp.tests and not any("Test 12" in m for m in lines)
 
 

@@ -41,7 +41,8 @@ def _smk(root: Path, *args, overrides=OVERRIDES):
     cmd = [sys.executable, "-m", "snakemake", *args, "--directory", str(root), "-s", str(root / "Snakefile")]
     if overrides:
         cmd += ["--config", "overrides=[" + ",".join("'" + o + "'" for o in overrides) + "]"]
-    env = dict(os.environ, PYTHONPATH=str(root / "src"))
+    # the fixture is laid out like the real dataset but is not its pinned bytes: used as unverified
+    env = dict(os.environ, PYTHONPATH=str(root / "src"), **{P.EXTERNAL_ENV: "unverified"})
     return subprocess.run(cmd, cwd=root, env=env, capture_output=True, text=True, timeout=1500, check=False)
 
 

@@ -7,7 +7,12 @@ from obstacle_phase.realimu.config import AwindaConfig  # noqa: E402
 from obstacle_phase.realimu.sessions import present_tests, resolve_split, session_files  # noqa: E402
 
 AWINDA_CFG = AwindaConfig(**section_dict(CFG, "awinda"))
-AWINDA_PRESENT = bool(P.external_files(P.AWINDA_ROOT, "Data/Awinda IMUs/*/MT_*.txt"))
+# present: the dataset verifies (its pinned mapping passes the registry's check, which refuses a dataset whose
+# pinned files differ) and holds test folders; the named folders the registry does not pin are still read
+# (resolve_split warns), which the registry's own file filter would leave out
+AWINDA_PRESENT = bool(P.external_files(P.AWINDA_ROOT, "Analysis/Setup/myIMUMappings.xml")) and bool(
+    present_tests(P.AWINDA_ROOT)
+)
 AWINDA_TARGETS = []
 AWINDA_ERROR = ""
 AWINDA_TESTS = {"train": [], "test": []}

@@ -54,17 +54,14 @@ def _test_key(name: str):
     return (int(digits) if digits else 10**9, name)
 
 
-def pinned_tests() -> set[str]:
-    """The session folders whose files the dataset registry pins (sha256-verified by ``datasets fetch``)."""
-    from obstacle_phase.datasets.registry import DATASETS
+def is_pinned_test(root: str | os.PathLike, test: str) -> bool:
+    """True when every file of the test folder is one the dataset registry pins
+    (:func:`obstacle_phase.datasets.registry.is_pinned`; the root must be the dataset's folder,
+    ``.../awinda-obstacle-laps``). Whether their contents match the sha256 is the registry's verification."""
+    from obstacle_phase.datasets.registry import is_pinned
 
-    spec = DATASETS.get(DATASET_NAME)
-    out = set()
-    for f in spec.files if spec else ():
-        parts = Path(f.path).parts
-        if len(parts) >= 4 and "/".join(parts[:2]) == SESSIONS_DIR:
-            out.add(parts[2])
-    return out
+    root = Path(root)
+    return root.name == DATASET_NAME and is_pinned(root / SESSIONS_DIR / test, base=root.parent)
 
 
 @dataclass(frozen=True)
@@ -93,9 +90,8 @@ def resolve_split(root: str | os.PathLike, cfg, warn=None) -> Split:
             if name not in have:
                 raise ConfigError(f"awinda.{field_name}: folder {name!r} absent under "
                                   f"{Path(root) / SESSIONS_DIR} (present: {', '.join(sorted(have, key=_test_key)) or 'none'})")
-    pinned = pinned_tests()
     named = list(cfg.train_tests) + list(cfg.test_tests)
-    unverified = tuple(n for n in named if n not in pinned)
+    unverified = tuple(n for n in named if not is_pinned_test(root, n))
     say = warn or log.warning
     for n in unverified:
         say(f"awinda: {n}: unverified (the dataset registry pins no file of this folder; used because it was "

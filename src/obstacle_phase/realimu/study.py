@@ -32,7 +32,8 @@ def features(sessions: dict, rows: pd.DataFrame, ds) -> dict[str, np.ndarray]:
         t = a["t_s"].to_numpy(float)
         lead.append(np.concatenate([resample(t, a[f"{r.sound}_{j}_deg"].to_numpy(float), r.lead_onset_t_s,
                                              r.lead_end_t_s, 20) for j in ("thigh", "knee")]))
-    timing = np.stack([rows["lead_end_t_s"] - rows["lead_onset_t_s"], rows["delay_s"]], axis=1).to_numpy(float)
+    timing = np.stack([(rows["lead_end_t_s"] - rows["lead_onset_t_s"]).to_numpy(float),
+                       rows["delay_s"].to_numpy(float)], axis=1)
     return {"ankle": ds.ankle_height_mm, "lead_angles": np.asarray(lead), "pre": ds.pre_thigh_deg, "timing": timing}
 
 
