@@ -243,3 +243,16 @@ def test_export_refuses_an_onnx_input_and_a_folder_output(exported, tmp_path):
     with pytest.raises(DataError, match="is a folder; expected an output file ending in .onnx"):
         export_onnx(exported / "model.pt", tmp_path / "out.onnx")
     assert not any(p.name.startswith(".") for p in tmp_path.iterdir())  # no temporary file left behind
+
+
+def test_inputs_outside_the_trained_range_are_refused_as_by_the_pt_model(exported):
+    """The stored input ranges bound what the ONNX model accepts exactly as they bound the torch model."""
+    pt = Predictor.load(exported / "model.pt")
+    ox = OnnxPredictor.load(exported / "model.onnx")
+    a, p, leg = _inputs()
+    for bad in ((a[0] * 10.0, p[0], leg[0]), (a[0], p[0] - 100.0, leg[0]), (a[0], p[0], 9000.0)):
+        with pytest.raises(DataError) as e_pt:
+            pt.predict(*bad)
+        with pytest.raises(DataError) as e_ox:
+            ox.predict(*bad)
+        assert str(e_ox.value) == str(e_pt.value) and "outside the accepted range" in str(e_ox.value)
