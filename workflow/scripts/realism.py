@@ -11,7 +11,7 @@ def main(run):
     from obstacle_phase.config import DataConfig, PlotConfig
     from obstacle_phase.datasets.xu import load_xu_swings
     from obstacle_phase.figures.realism import plot_realism
-    from obstacle_phase.sim.realism import (
+    from obstacle_phase.synth.validation import (
         ROLES,
         SYNTH_TRIALS_PER_SUBJECT,
         awinda_durations,
@@ -47,7 +47,7 @@ def main(run):
         motion = next(f for f in kiel if f.endswith("_motion.tsv"))
         table = pd.concat([table, kiel_rows(kiel_swings(motion), timing, "kiel sub-pp003")], ignore_index=True)
         # feet and pelvis over the obstacle against the Kiel crossing
-        from obstacle_phase.sim.realism import foot_rows, kiel_measures, synthetic_crossing_measures
+        from obstacle_phase.synth.validation import foot_rows, kiel_measures, synthetic_crossing_measures
 
         synth = synthetic_crossing_measures(synth_cfg, subjects, seed=run.seed)
         table = pd.concat([table, foot_rows(kiel_measures(motion), synth, synth_cfg.young_adult_clearance_share)],

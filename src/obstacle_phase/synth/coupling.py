@@ -80,8 +80,8 @@ def within_correlations(peaks: pd.DataFrame, by: str) -> dict[tuple[str, str], f
 
 def coupling_rows(real: pd.DataFrame, synth: pd.DataFrame, train_tests: Sequence[str],
                   test_tests: Sequence[str]) -> pd.DataFrame:
-    """Realism rows (:data:`obstacle_phase.sim.realism.TABLE_COLUMNS`), one per pair and real group."""
-    from obstacle_phase.sim.realism import TABLE_COLUMNS
+    """Realism rows (:data:`obstacle_phase.synth.validation.TABLE_COLUMNS`), one per pair and real group."""
+    from obstacle_phase.synth.validation import TABLE_COLUMNS
 
     syn = within_correlations(synth, "obstacle_height_mm")
     rows = []

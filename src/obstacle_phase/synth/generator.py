@@ -129,13 +129,13 @@ Published values and what each is used for
   heel strike (mean 9.3 / 10.5 / 10.7 deg); ``lead_pelvis_lag_mm`` = 80: the real hip minimum of the crossing
   swings, mean -12.0 / -11.0 / -10.1 deg (the model's lead thigh minimum, the tilt 0 there: median -10.8, was
   -20.2; the real hip at heel strike, 22.9 / 24.0 / 24.1 deg, against the model's lead thigh at its landing,
-  24.6, says the two zeros agree). Measured against them: ``obstacle_phase.sim.realism``
+  24.6, says the two zeros agree). Measured against them: ``obstacle_phase.synth.validation``
   (``results/tables/realism.csv``). Huang et al. also report that the swing lengthens with height.
 - Awinda laps (awinda-obstacle-laps, github.com/ehsansharafianm/imu-obstacle-crossing-analysis @ 8c106b3,
   ``Data/Awinda IMUs/Test 4``: one subject, 11 crossing swings found by
   ``obstacle_phase.sim.real.detect_awinda_crossings``; nothing held out): one leg steps high per obstacle
   there, the other leg's next swing is a level one (thigh peak 34 deg, knee 63 deg, 0.61 s, as the level
-  swings: ``obstacle_phase.sim.realism.awinda_swings``), so the laps hold no trailing crossing swing; the 11
+  swings: ``obstacle_phase.synth.validation.awinda_swings``), so the laps hold no trailing crossing swing; the 11
   crossing swings (thigh minimum to knee minimum, both legs) last 0.882 s, SD 0.111 (CV 12.6 %): the model's
   lead swing matches the mean (0.886 s) but varies less (CV 7.1 %: a lead duration factor of CV 0.06-0.10
   broke the lead shape rows, docs/realism.md). ``trail_swing_duration_cv`` (0.09) was calibrated on the
@@ -143,7 +143,7 @@ Published values and what each is used for
   between-trial spread exists here (Kiel: one crossing), and the model's trailing CV (14.7 %) is 1.17 x the
   crossing swings' 12.6 %.
 - Kiel recording (kiel2021-obstacle-bids, sub-pp003 obstacleHigh, the one two-limb crossing with absolute
-  timing: ``obstacle_phase.sim.realism.kiel_swings``): trailing swing 0.645 s (model 0.692 +- 0.102), lead
+  timing: ``obstacle_phase.synth.validation.kiel_swings``): trailing swing 0.645 s (model 0.692 +- 0.102), lead
   0.831 s (0.886 +- 0.063), ratio 0.78 (0.78); feet airborne 0.585 / 0.665 s (0.698 / 0.714); lead heel
   strike to trailing toe-off 0.195 s (model 0.130 +- 0.022: shorter); the pelvis does not slow while the
   trailing leg crosses (its speed 1.04 x that in the lead swing; model 0.975 x, its trial stops one step
@@ -151,7 +151,7 @@ Published values and what each is used for
   (0.46 SD); the 0.90 s the Awinda "trailing" swings gave was a lead-type swing's. Measured: the ``swing``
   rows of ``results/tables/realism.csv``.
 - The same Kiel crossing, feet and pelvis (one subject, one crossing, right leg leading;
-  ``obstacle_phase.sim.realism.kiel_measures``, the ``toe`` / ``malleolus`` / ``pelvis`` / ``knee`` rows of ``results/tables/realism.csv``): posterior pelvic tilt at mid-swing (ASIS-PSIS line; the
+  ``obstacle_phase.synth.validation.kiel_measures``, the ``toe`` / ``malleolus`` / ``pelvis`` / ``knee`` rows of ``results/tables/realism.csv``): posterior pelvic tilt at mid-swing (ASIS-PSIS line; the
   segment ends' mean less the swing's minimum) 6.8 deg lead, 4.1 deg trailing (``*_pelvic_tilt_deg``); knee
   flexion in the loading response after the lead landing 8.1 deg (``lead_loading_knee_flexion_deg``; the
   trailing limb's 18.1, the level ``loading_knee_flexion_deg`` 15 kept). Measured there and not met by the
@@ -192,7 +192,7 @@ swing, the foot pitch at toe-off, the young-adult clearance share, the support-t
 double support after the lead landing, the lead landing floor, the mounting misalignment and the gyro
 random-walk drift, the trailing clearance-per-distance magnitude.
 
-Known limits (measured over the default 48 trials with ``obstacle_phase.sim.realism.synthetic_crossing_measures``;
+Known limits (measured over the default 48 trials with ``obstacle_phase.synth.validation.synthetic_crossing_measures``;
 see the tests, the realism table and docs/realism.md, "Toe clearance"). Both crossing swings follow real joint
 curves, but the sagittal model (no hip abduction, circumduction or pelvic obliquity; the pelvis's path set by
 the placement and speed) does not carry the feet over the obstacle with them. The trailing toe passes below
