@@ -106,7 +106,7 @@ def injections(draw):
         elif kind == "bad_value":
             p = draw(st.sampled_from([math.nan, math.inf, -math.inf, 1e6, -500.0, 179.0, -179.0]))
         elif kind == "bad_ankle":
-            p = draw(st.sampled_from([math.nan, math.inf, 1e30, -1e30, 5000.0]))
+            p = draw(st.sampled_from([math.nan, math.inf, 1e30, -1e30, 5000.0, 1000.0, -400.0]))
         else:  # far_future
             p = draw(st.sampled_from([1e6, 1e30, 1e9]))
         items.append((i, kind, p))
@@ -284,6 +284,42 @@ def test_a_250_ms_gap_in_the_samples_mid_crossing_holds_and_resumes(walk):
     resumed = cmds[i + 1:i + 1 + int(0.15 * RATE_HZ)]  # (the first sample after the gap is held: a jump)
     assert all(c.valid and c.state == "crossing" for c in resumed)
     assert resumed[-1].progress > cmds[i - 1].progress
+
+
+@pytest.mark.parametrize("spike", [-100.0, 179.0, 120.0])
+@pytest.mark.parametrize("share", [0.3, 0.6])
+def test_one_thigh_spike_mid_crossing_is_rejected_and_the_command_follows_the_clean_run(walk, spike, share):
+    """A single plausible-range thigh value far from its neighbours (-100 deg at 30 % of the crossing made the
+    tracker restart the swing: the command fell 82 deg below the clean run's) is a spike: rejected."""
+    w, truths, _, ctl = walk
+    clean = drive(ctl, clean_samples(w))
+    s = clean_samples(w)
+    i = _mid_crossing(w, truths[0], share)
+    s[i] = (s[i][0], spike, s[i][2])
+    cmds = drive(ctl, s)
+    assert not cmds[i].valid and "thigh spike" in cmds[i].reason and cmds[i].state == "crossing"
+    k1 = np.array([c.knee_set_point_deg for c in cmds])
+    k0 = np.array([c.knee_set_point_deg for c in clean])
+    assert np.max(np.abs(k1 - k0)) < 3.0
+
+
+def test_a_real_jump_of_the_thigh_signal_costs_one_sample(walk):
+    """A sensor offset of 40 deg from one sample on is not a spike for long: the sample after it is near it."""
+    w, _, _, ctl = walk
+    s = clean_samples(w, 0, 400)
+    s = s[:200] + [(t, v + 40.0, h) for t, v, h in s[200:]]
+    cmds = drive(ctl, s)
+    assert not cmds[200].valid and all(c.valid for c in cmds[201:])
+
+
+def test_one_sound_ankle_spike_neither_arms_nor_faults(walk):
+    w, truths, _, ctl = walk
+    s = clean_samples(w)
+    i = int(np.searchsorted(w["t_s"], truths[0]["start_t_s"] + 0.5))  # standing
+    s[i] = (s[i][0], s[i][1], 1000.0)
+    cmds = drive(ctl, s)
+    assert not any(c.state == "fault" for c in cmds) and not cmds[i + 1].armed
+    assert sum(c.entered for c in cmds) == N_TRIALS
 
 
 class _OffsetPredictor(OraclePredictor):

@@ -87,6 +87,16 @@ class ControllerConfig:
                                          "marks an obstacle step, mm. Level walking lifts the malleolus well "
                                          "under this; a crossing of a 150-300 mm obstacle lifts it 300-500 mm",
                                          gt=0.0, le=3000.0)
+    max_thigh_rate_deg_s: float = param(2000.0, doc="a thigh sample further than this rate (plus "
+                                        "spike_slack_deg) from both the previous sample and the last one used is "
+                                        "a spike and rejected, deg/s (a swing's thigh moves at up to ~600 deg/s; "
+                                        "a real jump of the signal costs one sample: the next one is near it)",
+                                        gt=0.0, le=1e6)
+    spike_slack_deg: float = param(5.0, doc="see max_thigh_rate_deg_s (sensor noise), deg", ge=0.0, le=360.0)
+    max_ankle_rate_mm_s: float = param(10000.0, doc="the same spike test for the sound ankle height, mm/s (the "
+                                       "malleolus rises at up to ~2 m/s over an obstacle), with "
+                                       "ankle_spike_slack_mm", gt=0.0, le=1e7)
+    ankle_spike_slack_mm: float = param(20.0, doc="see max_ankle_rate_mm_s, mm", ge=0.0, le=1e5)
     max_abs_ankle_mm: float = param(3000.0, doc="sound ankle heights beyond +-this are implausible and ignored, "
                                     "mm (as a non-finite one: the lift tracking never sees them)", gt=0.0,
                                     le=1e5)

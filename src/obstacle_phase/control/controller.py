@@ -212,6 +212,8 @@ class CrossingController:
         self._max_dropout = float(c.max_crossing_dropout_s)
         self._fault_hold = float(c.fault_hold_s)
         self._max_abs_ankle = float(c.max_abs_ankle_mm)
+        self._thigh_rate, self._thigh_slack = float(c.max_thigh_rate_deg_s), float(c.spike_slack_deg)
+        self._ankle_rate, self._ankle_slack = float(c.max_ankle_rate_mm_s), float(c.ankle_spike_slack_mm)
         # the one sample gate: the progress methods get only the samples it accepted (and are reset when it
         # starts a new stream), so they take them as checked (stream.feed_checked): one gate, one clock
         self._gate = SampleGate.from_config(c.phase)
@@ -240,6 +242,7 @@ class CrossingController:
         self._ok_t = math.nan  # time of the previous step's sample when it was accepted (nan: it was not)
         self._clean_s = 0.0  # clean sample time since the fault began, s
         self._stuck_s = 0.0  # sample periods of the steps since the clock last moved (no usable time), s
+        self._raw_t, self._raw_v = math.nan, math.nan  # the previous sample the gate accepted (spike test)
         self._reason = ""
         self._set_point = self._stance_knee
         self._out = min(max(self._stance_knee, self._knee_min), self._knee_max)  # the last command, deg
@@ -256,6 +259,7 @@ class CrossingController:
 
     def _forget_lifts(self) -> None:
         """The sound ankle's lift tracking and any armed crossing start again (at reset, or on a new clock)."""
+        self._ankle_raw = (math.nan, math.nan)
         self._ground = math.nan
         self._on_ground = True
         self._lift_t0 = math.nan
@@ -301,6 +305,16 @@ class CrossingController:
                 now += self._stuck_s
             return self._rejected(now, why)
         self._stuck_s = 0.0
+        # a spike: far from both the previous sample and the last one used (a real jump: the next one is near it)
+        pt, pv = self._raw_t, self._raw_v
+        self._raw_t, self._raw_v = t, v
+        if action != NEW_STREAM and abs(v - pv) > self._thigh_rate * (t - pt) + self._thigh_slack:
+            r = self._thigh
+            i = (r.n - 1) % r.cap
+            if r.n and abs(v - r._vm[i]) > self._thigh_rate * (t - r._tm[i]) + self._thigh_slack:
+                self._ok_t = math.nan
+                self._on_time(t, ankle_height_mm, crossing_flag)
+                return self._rejected(t, f"thigh spike ({pv:.4g} -> {v:.4g} deg in {t - pt:.3g} s)")
         self._ok_t = t
         if action == NEW_STREAM:
             return self._new_stream(t, v, ankle_height_mm, crossing_flag, why)
@@ -372,6 +386,13 @@ class CrossingController:
             return
         if not abs(h) <= self._max_abs_ankle:  # non-finite or implausible: not seen
             return
+        pt, ph = self._ankle_raw
+        self._ankle_raw = (t, h)
+        if abs(h - ph) > self._ankle_rate * (t - pt) + self._ankle_slack:  # a spike (the thigh's test)
+            a = self._ankle
+            i = (a.n - 1) % a.cap
+            if a.n and abs(h - a._vm[i]) > self._ankle_rate * (t - a._tm[i]) + self._ankle_slack:
+                return
         self._ankle.append(t, h)
         if not math.isfinite(self._ground):
             self._ground, self._ground_t, self._lift_t0 = h, t, t
