@@ -45,6 +45,8 @@ The safety contract (``docs/control.md``), enforced in one place, the output sta
   stream: the sample histories and the sound ankle's lift tracking of the old clock are dropped, level
   walking starts again from stance, and a crossing in progress ends (a fault, ramping to the safe knee),
   unless the jump was forward by at most ``max_crossing_dropout_s`` (samples lost: the crossing goes on).
+- A thigh (or sound-ankle) sample far from both the previous sample and the last one used is a spike and
+  rejected (``max_thigh_rate_deg_s``, ``max_ankle_rate_mm_s``); a real jump of the signal costs one sample.
 - Inside a crossing, a dropout (rejected samples, or a gap in the samples) holds the last good set point and
   the crossing resumes when valid samples return; only a dropout longer than ``max_crossing_dropout_s``
   ends it (a fault: the command ramps to ``safe_knee_deg``).
