@@ -15,7 +15,8 @@ jobs: 64
 # Job states are polled with squeue, which every SLURM has: sacct needs an accounting database (slurmdbd), and
 # without one it reports no job and the run waits forever after its first job. squeue sees a finished job for
 # MinJobAge seconds (SLURM's default 300); the plugin itself falls back to sacct when MinJobAge is shorter
-# than three status-check intervals. On a cluster with accounting, `slurm-status-command: sacct` works too.
+# than 3 x slurm-init-seconds-before-status-checks. With accounting, `slurm-status-command: sacct` works too.
+# docs/cluster.md has the rest.
 slurm-status-command: squeue
 # first status check this long after a submission, s (the plugin's default is 40; a job of this workflow
 # takes seconds to minutes)
