@@ -10,11 +10,13 @@
 # Skipped, with one line saying why, where SLURM cannot be had: not root, no apt-get, the install fails, or
 # a SLURM of the machine's own is configured (/etc/slurm/slurm.conf that this script did not write).
 #   bash .ci/slurm_test.sh            (from anywhere; CI calls it from .ci/run)
-# Environment: SLURM_TEST_TIMEOUT_S (each run's limit, default 1800), SLURM_TEST_KEEP=1 keeps the work folder.
+# Environment: SLURM_TEST_TARGETS (default all: the whole quick DAG; `table1` is a 3-job smoke run),
+# SLURM_TEST_TIMEOUT_S (each run's limit, default 1800), SLURM_TEST_KEEP=1 keeps the work folder.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 REPO=$PWD
 TIMEOUT_S=${SLURM_TEST_TIMEOUT_S:-1800}
+read -r -a TARGETS <<<"${SLURM_TEST_TARGETS:-all}"
 OVERRIDES='overrides=["experiment=quick","rate.latency_mode=fixed"]'
 CONF=/etc/slurm/slurm.conf
 MARK="# written by obstacle_phase .ci/slurm_test.sh"
@@ -155,7 +157,7 @@ run_in() {  # run_in FOLDER LOG snakemake-args...: the copy's own code, no publi
 copy "$WORK/slurm"
 copy "$WORK/local"
 t0=$(date +%s)
-if ! run_in "$WORK/slurm" "$WORK/slurm.log" --workflow-profile workflow/profiles/slurm all \
+if ! run_in "$WORK/slurm" "$WORK/slurm.log" --workflow-profile workflow/profiles/slurm "${TARGETS[@]}" \
     --slurm-init-seconds-before-status-checks 2; then
     tail -40 "$WORK/slurm.log"
     say "FAILED: the quick DAG through the SLURM profile (log above)"
@@ -164,15 +166,16 @@ fi
 t_slurm=$(($(date +%s) - t0))
 submitted=$(grep -c "has been submitted with SLURM jobid" "$WORK/slurm.log" || true)
 planned=$(awk '/^total/ {print $2; exit}' "$WORK/slurm.log")
+local_rules=$(grep -c "^localrule " "$WORK/slurm.log" || true)
 # every job but the local rule `all` went through sbatch, and slurmctld saw each end with exit status 0
 completed=$(grep -c "_job_complete: JobId=[0-9]* WEXITSTATUS 0$" "$WORK/slurmctld.log" || true)
-if [ "$submitted" != $((planned - 1)) ] || [ "$completed" != "$submitted" ]; then
+if [ "$submitted" != $((planned - local_rules)) ] || [ "$completed" != "$submitted" ]; then
     say "FAILED: $planned jobs planned, $submitted submitted with sbatch, $completed ended with status 0 in slurmctld"
     exit 1
 fi
 
 t0=$(date +%s)
-run_in "$WORK/local" "$WORK/local.log" -c2 all || { tail -40 "$WORK/local.log"; say "FAILED: local run"; exit 1; }
+run_in "$WORK/local" "$WORK/local.log" -c2 "${TARGETS[@]}" || { tail -40 "$WORK/local.log"; say "FAILED: local run"; exit 1; }
 t_local=$(($(date +%s) - t0))
 
 if ! diff -r "$WORK/local/results/tables" "$WORK/slurm/results/tables" >"$WORK/tables.diff"; then
