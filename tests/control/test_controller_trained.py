@@ -95,6 +95,10 @@ def test_the_trained_onnx_network_enters_each_crossing_commands_its_prediction_a
     assert np.all(np.isfinite(knee))
     # entry: one per crossing, by the sound ankle, after the swing's onset and within 150 ms of it
     ent = [c for c in cmds if c.entered]
+    # before the first crossing no match is reported (the reset's values)
+    before = [c for c in cmds if c.t_s < ent[0].t_s]
+    assert before and all((c.match_end, c.match_cost_deg, c.match_params) == (-1, 0.0, (0.0, 1.0, 0.0))
+                          for c in before)
     assert len(ent) == N_TRIALS == len(pred.predictions)
     for e, tr in zip(ent, truths, strict=True):
         assert e.trigger == "ankle"
