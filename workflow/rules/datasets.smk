@@ -32,7 +32,7 @@ def requested_targets():
     """The targets named on the snakemake command line (empty when the workflow is loaded another way)."""
     if Path(sys.argv[0]).name not in ("snakemake", "__main__.py"):
         return set()
-    return {a.rstrip("/") for a in sys.argv[1:] if not a.startswith("-")}
+    return {a for a in sys.argv[1:] if not a.startswith("-")}
 
 
 def fetch_hint(names):
