@@ -38,7 +38,7 @@ def costs():
                                         False, 0.0, c.max_evaluations, c.sy_grid_step, c.sx_grid_step_samples, 1,
                                         Band(c.band_min_samples, c.band_fraction, c.warp_penalty_deg,
                                              est._cost_mode, est._norm)))
-            grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, *make_work(1, rs.size),
+            grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, make_work(1, rs.size),
                         make_scratch(), out)
             pairs.append((o.cost, out[0]))
     return np.array(pairs)

@@ -94,6 +94,7 @@ from obstacle_phase.phase.dtw import (
     NORM_PATH,
     NORM_SUM,
     Band,
+    SimdWork,
     Work,
 )
 from obstacle_phase.phase.extension import (
@@ -302,7 +303,7 @@ def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
     o = int(a[_O_SPEC])
     spec = a[o:o + int(a[_N_SPEC])]
     if a[_GRID] != 0.0:
-        grid(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, rows, plen1, seg, res, scratch, out)
+        grid(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, Work(rows, plen1, seg, res), scratch, out)
     else:
         short_first = int(a[_SHORT_FIRST])
         first_updates = updates < short_first
@@ -320,8 +321,8 @@ def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
                   0 if first_updates else scan_points,
                   # after a poor match the whole s_y scan runs (a drifted s_y is rescued at once)
                   scan_points if rescan else scan_per_update,
-                  updates * scan_per_update, sy_step, sy_min_step, end_lo, end_hi, spec, rows, plen1, seg,
-                  res, srows, splen, sseg, slanep, sres, scratch, out)
+                  updates * scan_per_update, sy_step, sy_min_step, end_lo, end_hi, spec,
+                  Work(rows, plen1, seg, res), SimdWork(srows, splen, sseg, slanep, sres), scratch, out)
     a[_UPDATES] = updates + 1
     cost = out[0]
     end = int(out[1])

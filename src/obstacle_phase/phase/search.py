@@ -36,8 +36,6 @@ from obstacle_phase.phase.dtw import (
     RES_FRAC,
     RES_RAW,
     Band,
-    SimdWork,
-    Work,
     banded_open_end_lanes,
     banded_open_end_simd,
 )
@@ -146,16 +144,15 @@ def _clip(v, lo, hi):
 
 
 @nb.njit(cache=True, nogil=True)
-def grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, rows, plen, seg, res, scratch, out):
+def grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, work, scratch, out):
     """Exhaustive search over the (s_y, s_x, t_y) grid; writes the best match into ``out`` (:class:`Match`).
-    ``spec``: a :func:`pack_spec` array; ``rows, plen, seg, res``: the arrays of a
-    :class:`obstacle_phase.phase.dtw.Work` (one lane or more); ``scratch``: :func:`make_scratch`'s array."""
+    ``spec``: a :func:`pack_spec` array; ``work``: a :class:`obstacle_phase.phase.dtw.Work` (one lane or more);
+    ``scratch``: :func:`make_scratch`'s array."""
     sp = unpack_spec(spec)
     sy_min, sy_max, sy_step, nm_step = sp.sy_min, sp.sy_max, sp.sy_grid_step, sp.sx_grid_step_samples
     ty_points = sp.ty_grid_points if sp.ty_search else 1
     ty_range = sp.ty_range_deg
     band = sp.band
-    work = Work(rows, plen, seg, res)
     one_sy = scratch[_S_ONE_SY]
     one_ty = scratch[_S_ONE_TY]
     n_sy = int(np.floor((sy_max - sy_min) / sy_step + 1e-9)) + 1
@@ -343,8 +340,8 @@ def _first_passes(cs, rs, l1, n, band, end_lo, end_hi, swork, scratch):
 
 @nb.njit(cache=True, nogil=True)
 def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_points, sy_scan_points,
-                     sy_scan_count, sy_scan_offset, sy_step, sy_min_step, end_lo, end_hi, spec, rows, plen, seg,
-                     lane_out, srows, splen, sseg, slanep, sres, scratch, out):
+                     sy_scan_count, sy_scan_offset, sy_step, sy_min_step, end_lo, end_hi, spec, work, swork, scratch,
+                     out):
     """Coarse-to-fine search for the best (s_y, s_x, t_y); writes the best match into ``out`` (see module).
 
     1. Start from ``(sy0, nm0)``, the previous update's s_y and its window predicted forward at constant
@@ -355,9 +352,8 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
        ``sy_min_step``; every candidate is evaluated with the window tied to its own match
        (:func:`_eval_tied`), so s_x is optimised along with it.
 
-    ``spec``: a :func:`pack_spec` array; ``rows, plen, seg, lane_out``: the arrays of a
-    :class:`obstacle_phase.phase.dtw.Work` of 4 lanes; ``srows, splen, sseg, slanep, sres``: those of a
-    :class:`obstacle_phase.phase.dtw.SimdWork`; ``scratch``: :func:`make_scratch`'s array; the best match goes
+    ``spec``: a :func:`pack_spec` array; ``work``: a :class:`obstacle_phase.phase.dtw.Work` of 4 lanes;
+    ``swork``: a :class:`obstacle_phase.phase.dtw.SimdWork`; ``scratch``: :func:`make_scratch`'s array; the best match goes
     into ``out`` (:class:`Match`).
 
     Independent passes run as lanes of one :func:`obstacle_phase.phase.dtw.banded_open_end_simd` sweep (bit for
@@ -371,8 +367,6 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
     sy_min, sy_max, sx_probe = sp.sy_min, sp.sy_max, sp.sx_probe_samples
     ty_search, ty_range, max_evals = sp.ty_search, sp.ty_range_deg, sp.max_evaluations
     band = sp.band
-    work = Work(rows, plen, seg, lane_out)
-    swork = SimdWork(srows, splen, sseg, slanep, sres)
     # the work arrays: rows of ``scratch`` (:func:`make_scratch`)
     res = scratch[_S_TIED]
     one_sy = scratch[_S_ONE_SY]
