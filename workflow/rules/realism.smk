@@ -63,32 +63,3 @@ if XU_WORKBOOKS:
 
     ALL_TARGETS.extend([P.REALISM_CSV, P.REALISM_FIG])
 
-
-# One look at the crossings: every default trial's foot paths over its obstacle (and the Kiel crossing's when
-# that dataset is present). Built by `all` on a fresh clone too.
-rule crossing_side_view:
-    input:
-        kiel=P.external_files(P.KIEL_ROOT, P.KIEL_OMC_GLOB),
-    output:
-        png=report(
-            f"{P.FIGURES}/crossing_side_view.png",
-            caption="../report/crossing_side_view.rst",
-            category="Figures",
-        ),
-    log:
-        log_path("crossing_side_view"),
-    benchmark:
-        bench_path("crossing_side_view")
-    conda:
-        ENV
-    resources:
-        mem_mb=800,
-        runtime=5,
-    params:
-        **stage("synth", data=["subjects"]),
-        seed=SEED,
-    script:
-        "../scripts/crossing_side_view.py"
-
-
-ALL_TARGETS.append(f"{P.FIGURES}/crossing_side_view.png")
