@@ -14,6 +14,7 @@ include: "workflow/rules/experiments.smk"
 include: "workflow/rules/realism.smk"
 include: "workflow/rules/real.smk"
 include: "workflow/rules/kiel.smk"
+include: "workflow/rules/awinda_common.smk"
 include: "workflow/rules/awinda.smk"
 include: "workflow/rules/datasets.smk"
 
