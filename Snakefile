@@ -8,13 +8,13 @@ report: "workflow/report/workflow.rst"
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/awinda_common.smk"
 include: "workflow/rules/data.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/experiments.smk"
 include: "workflow/rules/realism.smk"
 include: "workflow/rules/real.smk"
 include: "workflow/rules/kiel.smk"
-include: "workflow/rules/awinda_common.smk"
 include: "workflow/rules/awinda.smk"
 include: "workflow/rules/datasets.smk"
 

@@ -186,6 +186,8 @@ rule headline:
     input:
         # the rows "on real crossings", when the datasets are present (workflow/rules/real.smk)
         **P.real_headline_inputs(),
+        # the real-IMU system's held-out rows, when the Awinda split is planned (awinda_common.smk)
+        **({"awinda_headline": P.AWINDA_OUTPUTS["headline"]} if AWINDA_TARGETS else {}),
         angle_accuracy=P.ANGLE_TABLE,
         rate_table=P.RATE_TABLE,
         noise_table=P.NOISE_TABLE,

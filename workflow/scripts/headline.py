@@ -17,12 +17,13 @@ def main(run):
     # the real-crossing tables are inputs only when their datasets are present (workflow/rules/real.smk)
     real = pd.read_csv(run.input.real_table, **read) if run.input.get("real_table") else None
     real_imu = pd.read_csv(run.input.real_imu_table, **read) if run.input.get("real_imu_table") else None
+    awinda = pd.read_csv(run.input.awinda_headline) if run.input.get("awinda_headline") else None
     table = headline_table(
         pd.read_csv(run.input.angle_accuracy), pd.read_csv(run.input.rate_table, **read),
         pd.read_csv(run.input.noise_table, **read),
         pd.read_csv(run.input.trials, dtype={"trial_id": str, "subject": str, "trial": str}),
         paper_cfg=run.cfg("paper", PaperConfig), rate_cfg=run.cfg("rate", RateConfig),
-        noise_cfg=run.cfg("noise", NoiseConfig), real=real, real_imu=real_imu)
+        noise_cfg=run.cfg("noise", NoiseConfig), real=real, real_imu=real_imu, awinda=awinda)
     write_headline(table, Path(run.output.csv), Path(run.output.md))
 
 

@@ -251,6 +251,37 @@ def real_claims(real: pd.DataFrame | None, paper_cfg, imu: pd.DataFrame | None =
     return out
 
 
+#: the prefix of the real-IMU system's rows (results/awinda/tables/headline.csv) in the main headline
+AWINDA_SYSTEM_PREFIX = "  on real IMU crossings, whole system (Awinda laps, held-out subjects): "
+
+
+def awinda_system_rows(awinda: pd.DataFrame | None, path: str = "awinda/tables/headline.csv") -> list[dict]:
+    """The Awinda whole-system headline's rows (``snakemake awinda``), each claim prefixed, for the main table.
+
+    A network RMSE row gets the mean trajectory's RMSE of the same joint (the row "... (mean trajectory ...")
+    as its ``baseline_value``, as the synthetic prediction rows carry theirs.
+    """
+    if awinda is None or not len(awinda):
+        return []
+    need = {"claim", "paper_value", "project_value", "project_sd", "unit", "holds", "source", "detail"}
+    missing = sorted(need - set(awinda.columns))
+    if missing:
+        raise DataError(f"{path}: column(s) {missing} missing (expected the Awinda system's headline table)")
+    claims = awinda["claim"].astype(str)
+    rows = []
+    for _, r in awinda.iterrows():
+        row = {c: r[c] for c in need}
+        row["holds"] = None if pd.isna(r["holds"]) else bool(r["holds"] in (True, "True", "true"))
+        claim = str(r["claim"])
+        if claim.endswith("normalised RMSE (network)"):
+            joint = claim.split(" ", 1)[0]
+            mean = awinda.loc[claims.str.startswith(f"{joint} normalised RMSE (mean trajectory"), "project_value"]
+            row["baseline_value"] = float(mean.iloc[0]) if len(mean) else np.nan
+        row["claim"] = AWINDA_SYSTEM_PREFIX + claim
+        rows.append(row)
+    return rows
+
+
 def trial_status(trials: pd.DataFrame, path: str = "trials.csv") -> tuple[str, list[str]]:
     """The run's data source and the ids of the trials it skipped (``status`` other than ``ok``)."""
     for col in ("trial_id", "source", "status"):
@@ -263,12 +294,13 @@ def trial_status(trials: pd.DataFrame, path: str = "trials.csv") -> tuple[str, l
 
 def headline_table(angle_acc: pd.DataFrame, rate_acc: pd.DataFrame, sweep: pd.DataFrame,
                    trials: pd.DataFrame, *, paper_cfg, rate_cfg, noise_cfg, real: pd.DataFrame | None = None,
-                   real_imu: pd.DataFrame | None = None) -> pd.DataFrame:
+                   real_imu: pd.DataFrame | None = None, awinda: pd.DataFrame | None = None) -> pd.DataFrame:
     """All headline rows, each with the data source, then a closing row on the trials used and skipped.
 
     ``paper_cfg`` gives the claims; of ``rate_cfg`` and ``noise_cfg`` only ``tolerance`` is read. ``real`` /
     ``real_imu`` (the real-crossing tables, when built) add the rows of :func:`real_claims` right after the
-    phase claim each tests.
+    phase claim each tests. ``awinda`` (the real-IMU system's held-out headline, when built) adds its rows
+    (:func:`awinda_system_rows`) before the closing row.
     """
     source, skipped = trial_status(trials)
     on_real = real_claims(real, paper_cfg, real_imu)
@@ -282,6 +314,7 @@ def headline_table(angle_acc: pd.DataFrame, rate_acc: pd.DataFrame, sweep: pd.Da
         for r in extra:
             r["claim"] = f"{r['claim']} [tracker, phase.method=tracker]"
         rows += extra
+    rows += awinda_system_rows(awinda)
     n_ok = int((trials["status"].astype(str) == "ok").sum())
     rows.append({"claim": "trials used (skipped listed in detail)", "paper_value": np.nan,
                  "project_value": float(n_ok), "project_sd": np.nan, "unit": "trials", "holds": None,
