@@ -84,8 +84,9 @@ double_support_share_of_cycle: 0.1
 # between-trial coefficient of variation of the trailing swing's duration beyond speed and travel (a factor 1
 # + cv z drawn per trial, clipped to 0.5-1.5): speed and travel alone gave 7.2 %; 0.09 gives 14.7 % (120
 # trials), calibrated on the Awinda laps' right-leg crossing swings (CV 15.7 %, n = 6), lead-type swings (the
-# laps hold no trailing crossing: docs/realism.md); against all 11 Awinda crossing swings (12.6 %) 1.17 x.
-# Larger values widened the trailing swing's shape envelope past the Xu SD target (SD ratio 1.45-1.87 at 0.14)
+# laps hold no trailing crossing: docs/notes/realism.md); against all 11 Awinda crossing swings (12.6 %) 1.17
+# x. Larger values widened the trailing swing's shape envelope past the Xu SD target (SD ratio 1.45-1.87 at
+# 0.14)
 trail_swing_duration_cv: 0.09
 # standing still before the first step, s
 stand_before_s: 1.0
@@ -312,7 +313,7 @@ lead_thigh_gain_sd: 0.16
 # standing is slower over the first step and the lead leg leaves with the pelvis less far ahead of it.
 # Calibrated on the Xu 2025 crossings (AB01-AB06; AB07-AB08 held out): the lead thigh's minimum (median of the
 # default trials -10.8 deg; -20.2 without the lag) is the real hip minimum, mean -12.0 / -11.0 / -10.1 deg at
-# 150 / 225 / 300 mm (docs/realism.md, 'Lead swing placement (fifth session)')
+# 150 / 225 / 300 mm (docs/notes/realism.md, 'Lead swing placement')
 lead_pelvis_lag_mm: 80.0
 # posterior pelvic tilt at mid lead swing (C2 bump over the swing; the Kiel crossing: 6.8 deg, the segment
 # ends' mean minus the swing's minimum): the thigh against the vertical is the template's hip angle plus it

@@ -682,7 +682,7 @@ class CrossingController:
             self._out_t = t  # the first time on the clock, or back from the steps that had no usable time
         # every value is already of its field's type (floats from the gate and float(); bools): the tuple is
         # built directly, without the keyword binding of Command(...), which was a fifth of a stance step's own
-        # time (measured: docs/control_measurements.md)
+        # time (measured: docs/notes/control_measurements.md)
         m = self._match if entered or self.state == CROSSING else _NO_MATCH
         armed = self._armed
         return _new_command(Command, (t if t > _NEG_INF else _NAN, self.state, out, self._progress, valid,

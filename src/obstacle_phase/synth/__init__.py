@@ -1,4 +1,4 @@
-"""Synthetic obstacle-crossing recordings, the project's default data (issue 2 section 3).
+"""Synthetic obstacle-crossing recordings, the project's default data.
 
 ``generate_trial(subject, trial, cfg, rng) -> SynthTrial`` and ``write_synthetic_dataset(out_dir, cfg,
 subjects, seed, progress=None) -> manifest``. Imported lazily so that ``obstacle_phase.config`` (which imports

@@ -228,7 +228,7 @@ class SynthConfig:
         doc="between-trial coefficient of variation of the trailing swing's duration beyond speed and travel "
             "(a factor 1 + cv z drawn per trial, clipped to 0.5-1.5): speed and travel alone gave 7.2 %; 0.09 "
             "gives 14.7 % (120 trials), calibrated on the Awinda laps' right-leg crossing swings (CV 15.7 %, n = "
-            "6), lead-type swings (the laps hold no trailing crossing: docs/realism.md); against all 11 Awinda "
+            "6), lead-type swings (the laps hold no trailing crossing: docs/notes/realism.md); against all 11 Awinda "
             "crossing swings (12.6 %) 1.17 x. Larger values widened the trailing swing's shape envelope past the "
             "Xu SD target (SD ratio 1.45-1.87 at 0.14)")
     stand_before_s: float = param(
@@ -457,7 +457,7 @@ class SynthConfig:
     lead_thigh_gain_sd: float = param(
         0.16, ge=0.0, le=1e6,
         doc="as crossing_thigh_gain_sd for the lead swing (see lead_knee_gain_sd)")
-    # --- helper lead (issue 10, fifth session): the pelvis over the lead swing
+    # --- the pelvis over the lead swing
     lead_pelvis_lag_mm: float = param(
         80.0, ge=0.0, le=500.0,
         doc="the pelvis lags its path by this much at the lead toe-off (a C2 smoothstep of the distance walked "
@@ -466,8 +466,8 @@ class SynthConfig:
             "leg leaves with the pelvis less far ahead of it. Calibrated on the Xu 2025 crossings (AB01-AB06; "
             "AB07-AB08 held out): the lead thigh's minimum (median of the default trials -10.8 deg; -20.2 "
             "without the lag) is the real hip minimum, mean -12.0 / -11.0 / -10.1 deg at 150 / 225 / 300 mm "
-            "(docs/realism.md, 'Lead swing placement (fifth session)')")
-    # --- helper kiel (issue 10): pelvis and feet over the obstacle, from the Kiel crossing
+            "(docs/notes/realism.md, 'Lead swing placement')")
+    # --- pelvis and feet over the obstacle, from the Kiel crossing
     lead_pelvic_tilt_deg: float = param(
         6.8, ge=-30.0, le=30.0,
         doc="posterior pelvic tilt at mid lead swing (C2 bump over the swing; the Kiel crossing: 6.8 deg, the "

@@ -1,4 +1,4 @@
-"""Synthetic obstacle crossing: a sagittal kinematic model of pelvis and both legs (issue 2 section 3).
+"""Synthetic obstacle crossing: a sagittal kinematic model of pelvis and both legs.
 
 The paper's recordings are not public, so the default data are written by this model. It is built from
 published values (BIOMECH.md), never tuned to make the later stages look good. One trial: standing ~1 s
@@ -116,7 +116,7 @@ Published values and what each is used for
   ``params``, no longer solved for; the swing time follows from the shorter ankle travel). Chen et al. 1991 (J Gerontol 46:M196): clearance rises
   non-linearly with height (the tabled values are interpolated piecewise-linearly, not fitted by a line).
 - Xu 2025 CROSS_OBSTACLE_DATASET (Huang et al. 2025, arXiv 2504.19149; github.com/Hanyang-Xu/
-  CROSS_OBSTACLE_DATASET @ 81849cf), calibration subjects AB01-AB06 only (AB07, AB08 held out of every
+  CROSS_OBSTACLE_DATASET, the commit pinned in obstacle_phase.datasets.registry), calibration subjects AB01-AB06 only (AB07, AB08 held out of every
   choice), both limbs pooled (the data do not say which led), swing = hip minimum to knee minimum:
   ``crossing_knee_deg_h*`` are the mean knee curves at shares 0, 0.1, ..., 1 of the swing (peaks 105.8 /
   118.1 / 127.1 deg at 150 / 225 / 300 mm, at 0.50 of the swing), ``crossing_thigh_gain_deg_h*`` the mean
@@ -131,14 +131,14 @@ Published values and what each is used for
   -20.2; the real hip at heel strike, 22.9 / 24.0 / 24.1 deg, against the model's lead thigh at its landing,
   24.6, says the two zeros agree). Measured against them: ``obstacle_phase.synth.validation``
   (``results/tables/realism.csv``). Huang et al. also report that the swing lengthens with height.
-- Awinda laps (awinda-obstacle-laps, github.com/ehsansharafianm/imu-obstacle-crossing-analysis @ 8c106b3,
+- Awinda laps (awinda-obstacle-laps, github.com/ehsansharafianm/imu-obstacle-crossing-analysis at its pinned commit,
   ``Data/Awinda IMUs/Test 4``: one subject, 11 crossing swings found by
   ``obstacle_phase.sim.real.detect_awinda_crossings``; nothing held out): one leg steps high per obstacle
   there, the other leg's next swing is a level one (thigh peak 34 deg, knee 63 deg, 0.61 s, as the level
   swings: ``obstacle_phase.synth.validation.awinda_swings``), so the laps hold no trailing crossing swing; the 11
   crossing swings (thigh minimum to knee minimum, both legs) last 0.882 s, SD 0.111 (CV 12.6 %): the model's
   lead swing matches the mean (0.886 s) but varies less (CV 7.1 %: a lead duration factor of CV 0.06-0.10
-  broke the lead shape rows, docs/realism.md). ``trail_swing_duration_cv`` (0.09) was calibrated on the
+  broke the lead shape rows, docs/notes/realism.md). ``trail_swing_duration_cv`` (0.09) was calibrated on the
   right leg's 6 of them (CV 15.7 %), then taken for trailing swings; no real trailing population with a
   between-trial spread exists here (Kiel: one crossing), and the model's trailing CV (14.7 %) is 1.17 x the
   crossing swings' 12.6 %.
@@ -155,7 +155,7 @@ Published values and what each is used for
   segment ends' mean less the swing's minimum) 6.8 deg lead, 4.1 deg trailing (``*_pelvic_tilt_deg``); knee
   flexion in the loading response after the lead landing 8.1 deg (``lead_loading_knee_flexion_deg``; the
   trailing limb's 18.1, the level ``loading_knee_flexion_deg`` 15 kept). Measured there and not met by the
-  model (docs/realism.md): each toe passes the obstacle with the pelvis over the other foot's malleolus.
+  model (docs/notes/realism.md): each toe passes the obstacle with the pelvis over the other foot's malleolus.
 - Moosabhoy & Gard 2006: level-walking minimum toe clearance 1.9 cm (``level_min_toe_clearance_mm``, the
   approach and closing steps).
 - Perry & Burnfield 2010 (Gait Analysis, 2nd ed.): swing 40 % and each double support 10 % of the cycle
@@ -193,7 +193,7 @@ double support after the lead landing, the lead landing floor, the mounting misa
 random-walk drift, the trailing clearance-per-distance magnitude.
 
 Known limits (measured over the default 48 trials with ``obstacle_phase.synth.validation.synthetic_crossing_measures``;
-see the tests, the realism table and docs/realism.md, "Toe clearance"). Both crossing swings follow real joint
+see the tests, the realism table and docs/notes/realism.md, "Toe clearance"). Both crossing swings follow real joint
 curves, but the sagittal model (no hip abduction, circumduction or pelvic obliquity; the pelvis's path set by
 the placement and speed) does not carry the feet over the obstacle with them. The trailing toe passes below
 the obstacle's top while over it in 38 of the 48 trials (median -74 mm, minimum -244 mm; 36 before the Kiel
@@ -207,8 +207,8 @@ malleolus (the network's input, the IMU on that ankle) enters the obstacle's sid
 short of the near edge (the default obstacles are 140-270 mm long; Kiel's 20 mm), with the pelvis 145 mm
 behind the near edge and 31 mm below standing at the toe-over (Kiel: 409 behind, 12 above): with the Xu knee
 (peaks 106-127 deg; Kiel 82) the foot hangs under the pelvis at the knee peak. The lag makes the pelvis faster
-in the lead swing than in the trailing one (trailing / lead speed 0.875, was 0.975; Kiel 1.036: docs/realism.md,
-"Lead swing placement (fifth session)").
+in the lead swing than in the trailing one (trailing / lead speed 0.875, was 0.975; Kiel 1.036: docs/notes/realism.md,
+"Lead swing placement").
 Timing the lead swing so that the pelvis is over the trailing malleolus at the toe-over (as in Kiel; with
 the tilt) clears 34 of 48 lead toes but lands the lead foot 0.56 leg lengths ahead of the pelvis with a 151 mm pelvis drop
 (Kiel 0.37, 63 mm) and puts 46 trailing toes through the obstacle: not landed. Its thigh rises 3.7-4.8 x as
@@ -220,8 +220,8 @@ about 15 cm past the obstacle, 28 cm published, 43 cm in Kiel). The trailing kne
 toe-off is 22.6 deg (SD 6.3, min 1: the leg stretched; Kiel 40 deg marker angle, Xu force plates 46 deg):
 at that toe-off the Kiel pelvis is 0.59 leg lengths ahead of the trailing ankle (model 0.55) but 82 mm
 below its highest (model 32 mm below standing), and a longer double support (Kiel's 0.195 s) with this
-pelvis stretches it further (``trail_double_support_share_of_cycle`` 0.10: knee 5.8 deg, docs/realism.md).
-Three more trailing constructions were measured and not landed (docs/realism.md, fifth session: a pre-swing
+pelvis stretches it further (``trail_double_support_share_of_cycle`` 0.10: knee 5.8 deg, docs/notes/realism.md).
+Three more trailing constructions were measured and not landed (docs/notes/realism.md: a pre-swing
 with the toe on the ground to the Xu toe-off share 0.16, a trailing pelvis lag, the lead landing and the
 trailing toe-off knee placed as Kiel's): in this model the trailing toe clears only when the leg leaves
 straight and over-extended (double support 0.189 s: 5 of 48 below, knee 1 deg and thigh -36.5 deg at
