@@ -47,18 +47,21 @@ def test_script_passes_its_rule_nothing_but_main_and_snakemake(script):
 def every_rule_root(tmp_path_factory):
     """The repository's workflow (linked) with an empty Xu workbook and empty Kiel files, so that the rules
     defined only when the external data are present (``realism``, ``kiel_*``) are defined too; building a job
-    reads no input."""
+    reads no input. The empty files do not verify against the dataset registry's pins, so the fixture uses
+    them as a user's unverified dataset (``OBSTACLE_PHASE_EXTERNAL=unverified``: one warning each)."""
     root = tmp_path_factory.mktemp("every_rule")
     for name in ("Snakefile", "workflow", "conf", "src"):
         (root / name).symlink_to(REPO / name)
-    book = root / P.XU_ROOT / "Datasets" / "AB01" / "AB01.xlsx"
+    book = root / P.XU_ROOT / "Datasets" / "AB01" / "Left.xlsx"  # a name the registry pins
     book.parent.mkdir(parents=True)
     book.write_bytes(b"")
     kiel = root / P.KIEL_ROOT / "motion_systemvalidation" / "sub-pp003" / "motion"  # the kiel_* rules
     kiel.mkdir(parents=True)
     for suffix in ("motion.tsv", "channels.tsv", "motion.json"):
         (kiel / f"sub-pp003_task-obstacleHigh_tracksys-omc_{suffix}").write_bytes(b"")
-    return root
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv(P.EXTERNAL_ENV, "unverified")
+        yield root
 
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: p.stem)
