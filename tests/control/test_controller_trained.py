@@ -126,18 +126,18 @@ def test_the_trained_onnx_network_enters_each_crossing_commands_its_prediction_a
             near = knee_ref[max(0, math.floor(x) - 1):min(m, math.ceil(x) + 2)]
             target = cmds[j].knee_target_deg
             assert near.min() - 1e-6 <= target <= near.max() + 1e-6, (j, cmds[j].progress, target, near)
-            if t[j] > t[steps[0]] + 0.1:
-                assert abs(knee[j] - min(max(target, cfg.knee_min_deg), cfg.knee_max_deg)) < 5.0, (j, knee[j], target)
+            # the command is the (clamped) target, or moved towards it by the whole rate limit of the step
+            tgt = min(max(target, cfg.knee_min_deg), cfg.knee_max_deg)
+            d = knee[j] - knee[j - 1]
+            full = cfg.max_knee_rate_deg_s * (t[j] - t[j - 1])
+            assert abs(knee[j] - tgt) < 1e-6 or (abs(abs(d) - full) < 1e-6 and (tgt - knee[j - 1]) * d > 0), (
+                j, knee[j - 1], knee[j], tgt)
         # the command never jumps: at most max_knee_rate_deg_s (800 deg/s, above the swing knee's real peak
         # rates of 300-440 deg/s by a factor of 2)
         assert np.max(np.abs(np.diff(knee[steps]))) <= cfg.max_knee_rate_deg_s / RATE_HZ + 1e-9
     assert math.isfinite(float(knee[-1]))
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "trained with experiment=quick's settings (40 epochs, one dense layer of 32), the network beats the mean "
-    "trajectory offline on the test trials but not through the controller on this walk: knee set-point RMSE "
-    "against the recorded knee 7.48 deg, the mean-trajectory network's 6.31 deg"))
 def test_the_trained_network_commands_the_recorded_knee_better_than_the_mean_trajectory(trained_onnx, walk,
                                                                                           mean_model):
     w, _, _ = walk
