@@ -71,3 +71,28 @@ def test_a_file_that_is_no_headline_fails_in_one_line():
     with pytest.raises(ValueError, match=r"columns \['holds'"):
         rd.parse_headline_md("| claim | paper_value | project_value | project_sd | unit |\n|---|---|---|---|---|\n"
                              "| a | 1 | 2 | 3 | % |\n")
+
+
+def test_the_readme_table_has_the_generated_form_and_says_how_it_was_run():
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    rows = _readme_rows(readme)
+    assert rows, "README.md: the results table is empty; run `python -m obstacle_phase.readme` after a run"
+    assert all(len(r) == 4 and r[3] in {"yes", "**no**", ""} for r in rows), rows
+    s, e = rd.readme_blocks(readme)
+    assert "\nData: " in readme[s:e] and rd.run_note_of(readme), "README.md: the results block has no Data/Run line"
+
+
+def test_the_readme_table_states_the_claims_the_code_makes_now(tmp_path):
+    """Every claim of the default config's headline (the synthetic reproduction rows and the tracker's) is a
+    row of the README's table with the same paper value; the rows on real crossings come from the datasets."""
+    expected = {r["claim"]: r for r in rd.parse_headline_md(_toy_headline(tmp_path))}
+    readme = {r[0]: r for r in _readme_rows((ROOT / "README.md").read_text(encoding="utf-8"))}
+    for claim, row in expected.items():
+        if claim.startswith("trials used"):
+            continue
+        assert claim in readme, (f"README.md results table: no row {claim!r}; regenerate it from a run "
+                                 "(python -m obstacle_phase.readme)")
+        want = rd._value(row["paper_value"], "", row["unit"])
+        assert readme[claim][1] == want, f"README.md: {claim!r}: paper value {readme[claim][1]!r}, config {want!r}"
+    extra = [c for c in readme if c not in expected and "on real" not in c]
+    assert not extra, f"README.md results table: rows the headline code no longer makes: {extra}"
