@@ -14,7 +14,7 @@ def write_headline(table: pd.DataFrame, csv: Path, md: Path) -> None:
     write_table(table, csv, None, float_format="%.6g")
     shown = table.copy()
     shown["holds"] = shown["holds"].map({True: "yes", False: "NO"}).fillna("")
-    for c in ("paper_value", "project_value", "project_sd", "baseline_value"):
+    for c in [c for c in ("paper_value", "project_value", "project_sd", "baseline_value") if c in shown]:
         shown[c] = shown[c].map(lambda v: "" if pd.isna(v) else f"{v:.4g}")
     source = ", ".join(sorted(set(table["source"])))
     skipped = table.loc[table["claim"].str.startswith("trials used"), "detail"]
