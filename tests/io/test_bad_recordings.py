@@ -106,8 +106,8 @@ def test_case11_out_dir_that_is_a_file(tmp_path, capsys):
     rc = main([*IMPORT, "--subjects", str(tmp_path / "subjects.csv"), "--out-dir", str(tmp_path / "out")])
     err = capsys.readouterr().err
     assert rc == 1 and err.count("\n") == 1, err
-    assert err.startswith(f"error: {tmp_path / 'out' / 'A' / 't03.mcap'}: folder {tmp_path / 'out'}: is not a "
-                          "folder"), err
+    # refused before anything is read (obstacle_phase.outputs.check_outputs): names the option and the path
+    assert err.startswith(f"error: import --out-dir {tmp_path / 'out'}: is a file; expected a folder"), err
     assert (tmp_path / "out").read_text() == "earlier output"
 
 
