@@ -5,17 +5,14 @@
 XU_WORKBOOKS = P.xu_workbooks()
 
 
-def _realism_awinda_pairs():
-    from obstacle_phase.realimu.sessions import present_tests, session_files
-
-    a = CFG.awinda
-    tests = list(a.train_tests) + list(a.test_tests)
-    if not set(tests) <= set(present_tests(P.AWINDA_ROOT)):
-        return []
-    return session_files(P.AWINDA_ROOT, tests)
-
-
-REALISM_AWINDA_PAIRS = _realism_awinda_pairs()
+# the Awinda lead -> trail pairs of the coupling rows: every test of the split, when all of them are present
+# (present_tests and session_files come from awinda_common.smk)
+_REALISM_AWINDA_TESTS = list(CFG.awinda.train_tests) + list(CFG.awinda.test_tests)
+REALISM_AWINDA_PAIRS = (
+    session_files(P.AWINDA_ROOT, _REALISM_AWINDA_TESTS)
+    if set(_REALISM_AWINDA_TESTS) <= set(present_tests(P.AWINDA_ROOT))
+    else []
+)
 
 if XU_WORKBOOKS:
 
@@ -62,4 +59,3 @@ if XU_WORKBOOKS:
             "../scripts/realism.py"
 
     ALL_TARGETS.extend([P.REALISM_CSV, P.REALISM_FIG])
-
