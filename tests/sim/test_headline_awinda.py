@@ -15,6 +15,7 @@ def _awinda_table():
         ("thigh normalised RMSE (network)", 8.71, 6.75, 0.03, "%", True),
         ("thigh normalised RMSE (mean trajectory, no inputs)", np.nan, 6.86, 0.0, "%", np.nan),
         ("best method, network reference, 40 Hz: progress RMSE <= 4 %", 4, 4.18, np.nan, "%", False),
+        ("knee Pearson r (network)", 0.985, 0.987, 0.001, "", True),
     ]
     df = pd.DataFrame(rows, columns=["claim", "paper_value", "project_value", "project_sd", "unit", "holds"])
     df["source"] = "awinda Test 9+Test 10"
@@ -25,9 +26,10 @@ def _awinda_table():
 
 def test_every_row_is_carried_prefixed_with_its_verdict():
     rows = awinda_system_rows(_awinda_table())
-    assert len(rows) == 5
+    assert len(rows) == 6
     assert all(r["claim"].startswith(AWINDA_SYSTEM_PREFIX) for r in rows)
-    assert [r["holds"] for r in rows] == [True, None, True, None, False]
+    assert [r["holds"] for r in rows] == [True, None, True, None, False, True]
+    assert [r["unit"] for r in rows] == ["%", "%", "%", "%", "%", ""]
 
 
 def test_a_network_rmse_row_carries_the_mean_trajectory_of_its_joint():

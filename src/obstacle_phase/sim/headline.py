@@ -272,6 +272,7 @@ def awinda_system_rows(awinda: pd.DataFrame | None, path: str = "awinda/tables/h
     for _, r in awinda.iterrows():
         row = {c: r[c] for c in need}
         row["holds"] = None if pd.isna(r["holds"]) else bool(r["holds"] in (True, "True", "true"))
+        row["unit"] = "" if pd.isna(r["unit"]) else r["unit"]  # a unitless row (Pearson r) reads back as NaN
         claim = str(r["claim"])
         if claim.endswith("normalised RMSE (network)"):
             joint = claim.split(" ", 1)[0]
