@@ -59,7 +59,7 @@ def test_a_headline_renders_as_one_row_per_claim(tmp_path):
     assert len(table) == len(rows) - 1  # the trials row becomes the line under the table
     knee = next(r for r in table if r[0] == "knee angle normalised RMSE")
     assert knee[:3] == ["knee angle normalised RMSE", "6.78%", "6.25 ± 0.3536%"]
-    assert {r[3] for r in table} <= {"yes", "**no**", ""} and any(r[3] == "**no**" for r in table)
+    assert {r[4] for r in table} <= {"yes", "**no**", ""} and any(r[4] == "**no**" for r in table)
     assert "Data: synthetic, 2 trials (skipped: none)." in text and "Run: on a 2-core machine" in text
     # a second rendering keeps the README's run note
     assert rd.readme_with_results(text, md) == text
@@ -77,7 +77,7 @@ def test_the_readme_table_has_the_generated_form_and_says_how_it_was_run():
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     rows = _readme_rows(readme)
     assert rows, "README.md: the results table is empty; run `python -m obstacle_phase.readme` after a run"
-    assert all(len(r) == 4 and r[3] in {"yes", "**no**", ""} for r in rows), rows
+    assert all(len(r) == 5 and r[4] in {"yes", "**no**", ""} for r in rows), rows
     s, e = rd.readme_blocks(readme)
     assert "\nData: " in readme[s:e] and rd.run_note_of(readme), "README.md: the results block has no Data/Run line"
 
@@ -96,3 +96,14 @@ def test_the_readme_table_states_the_claims_the_code_makes_now(tmp_path):
         assert readme[claim][1] == want, f"README.md: {claim!r}: paper value {readme[claim][1]!r}, config {want!r}"
     extra = [c for c in readme if c not in expected and "on real" not in c]
     assert not extra, f"README.md results table: rows the headline code no longer makes: {extra}"
+
+
+def test_the_mean_trajectory_column_shows_the_baseline_a_prediction_row_must_beat():
+    md = ("| claim | paper_value | project_value | project_sd | baseline_value | unit | holds | detail |\n"
+          "|---|---|---|---|---|---|---|---|\n"
+          "| knee angle normalised RMSE | 6.78 | 6.99 | 1.18 | 8.41 | % of range | NO | x |\n"
+          "| phase accuracy at every rate 25-150 Hz (worst rate) | 100 | 64.06 | 4.1 |  | % of updates | NO | x |\n")
+    rows = [[c.strip() for c in ln.strip("|").split("|")] for ln in rd.results_table(rd.parse_headline_md(md))
+            .splitlines()[2:]]
+    assert rows[0] == ["knee angle normalised RMSE", "6.78%", "6.99 ± 1.18%", "8.41%", "**no**"]
+    assert rows[1][3] == ""

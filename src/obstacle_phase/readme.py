@@ -20,7 +20,7 @@ from pathlib import Path
 START = "<!-- results:start"
 END = "<!-- results:end -->"
 #: the table's columns in the README
-HEADER = ["claim", "paper", "this version", "holds"]
+HEADER = ["claim", "paper", "this version", "mean trajectory", "holds"]
 
 
 def parse_headline_md(text: str) -> list[dict[str, str]]:
@@ -53,7 +53,8 @@ def _value(v: str, sd: str, unit: str) -> str:
 
 def results_table(rows: list[dict[str, str]]) -> str:
     """The README's table of the headline rows: claim, the paper's value, this version's (± SD over model
-    seeds where there is one) with its unit, and whether the claim holds (**no** in bold)."""
+    seeds where there is one) with its unit, the mean trajectory's value a prediction row must beat (the
+    ``baseline_value`` column, where the headline has one), and whether the claim holds (**no** in bold)."""
     out = ["| " + " | ".join(HEADER) + " |", "| " + " | ".join("---" for _ in HEADER) + " |"]
     for r in rows:
         claim = r["claim"].strip()
@@ -63,7 +64,8 @@ def results_table(rows: list[dict[str, str]]) -> str:
         unit = r["unit"]
         paper = _value(r["paper_value"], "", unit)
         mine = _value(r["project_value"], r["project_sd"], unit)
-        out.append(f"| {claim} | {paper} | {mine} | {holds} |")
+        mean = _value(r.get("baseline_value", ""), "", unit)
+        out.append(f"| {claim} | {paper} | {mine} | {mean} | {holds} |")
     return "\n".join(out) + "\n"
 
 
