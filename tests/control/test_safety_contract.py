@@ -374,3 +374,17 @@ def test_the_knee_range_and_the_set_points_are_checked_together():
         ControllerConfig(knee_min_deg=50.0, knee_max_deg=40.0)
     with pytest.raises(ConfigError, match="control.safe_knee_deg"):
         ControllerConfig(knee_min_deg=10.0, safe_knee_deg=5.0, stance_knee_deg=12.0)
+
+
+def test_one_bad_ankle_height_with_a_time_ahead_does_not_stop_later_crossings_being_entered():
+    """Found by the property test: a -400 mm sound-ankle height on a sample stamped 0.1 s ahead was taken as the
+    landing, the ground level stayed 400 mm low, the ankle never 'landed' again and the next two crossings were
+    never armed. A lift longer than ``max_ankle_lift_s`` now levels the ground again."""
+    items = [(1, "bad_time", math.nan)] * 3 + [(294, "bad_ankle", -400.0), (294, "bad_time", 0.1)]
+    w, truths, _, ctl = _walk()
+    samples, orig, last_bad = corrupt(w, items)
+    entries_t = entered_crossings(drive(ctl, samples), orig)
+    later = [tr for tr in truths if tr["ankle_start_t_s"] - 0.3 > last_bad + ctl.config.fault_hold_s + 0.2]
+    assert len(later) >= 2
+    for tr in later:
+        assert crossing_entered(entries_t, tr), tr

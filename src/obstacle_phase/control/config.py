@@ -108,6 +108,10 @@ class ControllerConfig:
                                  le=60.0)
     ankle_ground_tau_s: float = param(1.0, doc="time constant of the ground level's tracking while on the "
                                       "ground, s", gt=0.0, le=3600.0)
+    max_ankle_lift_s: float = param(3.0, doc="a sound-ankle lift longer than this (a real one lasts about "
+                                    "1 s) was a wrong ground level (one bad height taken as the landing): the "
+                                    "ground is levelled again at the current height and the lift dropped, so no "
+                                    "height makes the trigger wait for good, s", gt=0.0, le=3600.0)
     armed_timeout_s: float = param(3.0, doc="a crossing armed by a trigger is dropped if no trailing swing "
                                    "starts within this, s", gt=0.0, le=3600.0)
     trigger_thigh_rate_deg_s: float = param(199.0, doc="thigh trigger: a level swing whose thigh rises faster "

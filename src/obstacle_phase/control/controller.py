@@ -419,6 +419,13 @@ class CrossingController:
                 self._lift_peak = rise
                 self._lift_triggered = "flag" if self._flag_pending else ""
             return
+        if t - self._lift_t0 > c.max_ankle_lift_s:
+            # lifted for longer than any step: the ground level was wrong (an implausible height taken as a
+            # landing); level it again here and drop the lift, so the next lift is seen
+            self._on_ground = True
+            self._ground, self._ground_t, self._lift_t0 = h, t, t
+            self._lift_triggered = ""
+            return
         self._lift_peak = max(self._lift_peak, rise)
         if not self._lift_triggered:
             if self._flag_pending:
