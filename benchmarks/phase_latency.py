@@ -32,9 +32,13 @@ estimator's p99 in the same configuration on the same trials).
 
 ``--estimators-only`` prints section 1 alone through the public API (so it runs on older trees too: the
 before/after figures); with ``--min-of N`` also each in-swing update's fastest thread CPU time over N streams.
-``--check`` (~10 s, for CI) runs section 3 only and exits 1 when any kernel's ns per cell exceeds
-``--check-ratio`` (4) times the minimal kernel's: a ratio measured in one process, so it holds across
-machines; it catches a kernel that does per-cell work it should not (a75296f's reference counting: 11-18x).
+``--check`` (~10 s, for CI) runs section 3 only and exits 1 when any kernel's ns per WALKED cell exceeds
+``--check-ratio`` (6) times the minimal kernel's: a ratio measured in one process, so it holds across
+machines; it catches a kernel that does per-cell work it should not (a75296f's reference counting: 10-18x the
+minimal kernel; the real kernels 1.8-4.3x on two CPU models). The lane-parallel kernel walks each cell once
+for all its live lanes (one vector of ``LANES``), so its guard counts the walked cells, the widest lane's band
+(an upper bound of the ratio where the lanes' windows differ), while the printed ns/cell count each lane's own
+band cells, the useful work.
 
 Latencies are wall-clock on a shared machine: pin to one core (``taskset -c 1``) and re-run when it is quiet
 before quoting absolute figures; the ratios are robust to load.
@@ -267,7 +271,10 @@ def kernel_inputs(trials, n_inputs=6):
 
 def measure_kernels(trials, samples=9, target_s=0.004, extra=None, quiet=False):
     """ns per visited cell of each kernel and of the minimal full DTW, timed back to back; returns
-    {name: (median ns/cell, median ratio to the minimal kernel)}.
+    {name: (median ns per useful cell, its median ratio to the minimal kernel, the median ratio per walked
+    cell)}: the two ratios differ for the lane-parallel kernel with several live lanes only (one walked cell
+    serves them all; counted as the widest lane's band, so the walked-cell ratio is an upper bound where the
+    lanes' windows differ).
 
     ``extra``: {name: kernel} with :func:`obstacle_phase.phase.dtw.banded_open_end_lanes`'s signature, timed like
     the real one (one lane); the check's own test passes a deliberately slow kernel through it."""
@@ -317,10 +324,12 @@ def measure_kernels(trials, samples=9, target_s=0.004, extra=None, quiet=False):
         return max(1, int(target_s * 1e9 / per))
 
     runs = {"minimal full DTW": (lambda r: drive_minimal(r, cs, rs, full), full_cells)}
+    walked = {"minimal full DTW": full_cells}
     for name, (k, lanes) in kernels.items():
         drive_kernel(k, 1, cs, rs, nms, l1, lanes, sy, ty, band, work)
         runs[name] = ((lambda r, _k=k, _l=lanes: drive_kernel(_k, r, cs, rs, nms, l1, _l, sy, ty, band, work)),
                       cells * lanes)
+        walked[name] = cells * lanes
     # the lane-parallel kernel (the search's sweeps): one lane; four lanes at one window (the compass
     # directions); four lanes at the start points' windows (n', n' -+ 4, n' + 10, one transform). Cells: the
     # lanes' own band cells (useful work), not the union the kernel walks
@@ -331,9 +340,10 @@ def measure_kernels(trials, samples=9, target_s=0.004, extra=None, quiet=False):
     starts = np.array([0.0, -probe, probe, 2.5 * probe])
     for name, lanes, spread, sy_l in (("simd, 1 lane", 1, np.zeros(LANES), sy), ("simd, 4 lanes", 4, np.zeros(LANES), sy),
                                       ("simd, 4 windows", 4, starts, np.ones(LANES))):
-        lane_cells = sum(int(band_cells(c.size, r.size, l1, min(max(nm + d, 1.0), float(m)), band.band_min_samples,
-                                        band.band_fraction))
-                         for c, r, nm in zip(cs, rs, nms) for d in spread[:lanes])
+        per_lane = [[int(band_cells(c.size, r.size, l1, min(max(nm + d, 1.0), float(m)), band.band_min_samples,
+                                    band.band_fraction)) for d in spread[:lanes]] for c, r, nm in zip(cs, rs, nms)]
+        lane_cells = sum(sum(v) for v in per_lane)
+        walked[name] = sum(max(v) for v in per_lane)
 
         def run(r, _l=lanes, _d=spread, _s=sy_l):
             return drive_simd(banded_open_end_simd, r, cs, rs, nms, _d, l1, _l, _s, ty, band, swork, lane_nm)
@@ -351,13 +361,16 @@ def measure_kernels(trials, samples=9, target_s=0.004, extra=None, quiet=False):
     out = {}
     for name, v in ns.items():
         v = np.array(v)
-        out[name] = (float(np.median(v)), float(np.median(v / base)))
+        useful = runs[name][1]
+        out[name] = (float(np.median(v)), float(np.median(v / base)),
+                     float(np.median(v * useful / walked[name] / base)))
     if not quiet:
         print(f"kernel ns per visited cell (thread CPU, median of {samples}; {len(inputs)} in-swing inputs of "
               f"trial {trials[0][0]}, n' {nms.min():.0f}-{nms.max():.0f}, {cells} band cells per lane, "
               f"{full_cells} full cells):")
-        for name, (v, r) in out.items():
-            print(f"  {name:<22} {v:6.2f} ns/cell   ratio to minimal {r:5.2f}")
+        for name, (v, r, rc) in out.items():
+            extra_txt = f"   per walked cell {rc:5.2f}" if rc != r else ""
+            print(f"  {name:<22} {v:6.2f} ns/cell   ratio to minimal {r:5.2f}{extra_txt}")
     return out
 
 
@@ -536,15 +549,22 @@ def compare_twin(label, trials, one_pass, cfg_kw, repeats):
 
 # ------------------------------------------------------------------------------------------- main
 def check(trials, ratio_max, extra=None, samples=9):
-    """The CI guard: ``(1, results)`` when any kernel's ns per cell is above ``ratio_max`` times the minimal
-    kernel's, else ``(0, results)``; ``results`` as :func:`measure_kernels` returns them."""
+    """The CI guard: ``(1, results)`` when any kernel's ns per walked cell is above ``ratio_max`` times the
+    minimal kernel's, else ``(0, results)``; ``results`` as :func:`measure_kernels` returns them."""
     res = measure_kernels(trials, samples=samples, extra=extra)
-    bad = [name for name, (_v, r) in res.items() if r > ratio_max]
+    return verdict(res, ratio_max), res
+
+
+def verdict(res, ratio_max):
+    """1 (and a line naming every kernel above ``ratio_max``, quoted) or 0, from :func:`measure_kernels`'s
+    results: the guard's rule, apart from the timing that feeds it."""
+    bad = [name for name, (_v, _r, r_walked) in res.items() if r_walked > ratio_max]
     if bad:
-        print(f"phase_latency --check FAILED: {', '.join(bad)} above {ratio_max:g}x the minimal kernel's ns/cell")
-        return 1, res
-    print(f"phase_latency --check ok: every kernel within {ratio_max:g}x the minimal kernel's ns/cell")
-    return 0, res
+        print(f"phase_latency --check FAILED: {', '.join(repr(b) for b in bad)} above {ratio_max:g}x the minimal "
+              f"kernel's ns per walked cell")
+        return 1
+    print(f"phase_latency --check ok: every kernel within {ratio_max:g}x the minimal kernel's ns per walked cell")
+    return 0
 
 
 def _load_extra(specs):
@@ -569,7 +589,8 @@ def main(argv=None) -> int:
     ap.add_argument("--warm-cache", action="store_true",
                     help="use numba's usual cache (default: a fresh cache directory, compiled now)")
     ap.add_argument("--check", action="store_true", help="kernel ratio guard only; exit 1 above --check-ratio")
-    ap.add_argument("--check-ratio", type=float, default=4.0)
+    ap.add_argument("--check-ratio", type=float, default=6.0,
+                    help="--check's limit on a kernel's ns per walked cell over the minimal DTW's (default 6)")
     ap.add_argument("--estimators-only", action="store_true",
                     help="section 1 only (public API only: runs on older trees too, for before/after figures)")
     ap.add_argument("--kernel-samples", type=int, default=9, help="repeats of the kernel timing (median)")
