@@ -19,10 +19,16 @@ def headline(angle: pd.DataFrame, rate: pd.DataFrame, noise: pd.DataFrame, trigg
     for joint in ("knee", "thigh"):
         r = angle[angle["joint"] == joint].iloc[0]
         pv = getattr(paper, f"{joint}_nrmse_pct")
+        # a prediction holds only when it is at least as good as the paper AND beats the mean trajectory of
+        # the train pairs (the same curve for every crossing says nothing about the method)
+        beats = bool(r["nrmse_pct_mean"] < r["mean_traj_nrmse_pct"])
         rows.append({"claim": f"{joint} normalised RMSE (network)", "paper_value": pv,
-                     "project_value": r["nrmse_pct_mean"], "project_sd": r["nrmse_pct_sd"], "unit": "%",
-                     "holds": bool(r["nrmse_pct_mean"] <= pv), "source": src,
-                     "detail": f"{int(r['n_test_pairs'])} test pairs, {int(r['n_seeds'])} seeds"})
+                     "project_value": r["nrmse_pct_mean"], "project_sd": r["nrmse_pct_sd"],
+                     "baseline_value": r["mean_traj_nrmse_pct"], "unit": "%",
+                     "holds": bool(r["nrmse_pct_mean"] <= pv) and beats, "source": src,
+                     "detail": (f"{int(r['n_test_pairs'])} test pairs, {int(r['n_seeds'])} seeds; mean trajectory "
+                                f"{r['mean_traj_nrmse_pct']:.3g} %: the network "
+                                f"{'beats' if beats else 'does NOT beat'} it")})
         rows.append({"claim": f"{joint} normalised RMSE (mean trajectory, no inputs)", "paper_value": np.nan,
                      "project_value": r["mean_traj_nrmse_pct"], "project_sd": 0.0, "unit": "%", "holds": np.nan,
                      "source": src, "detail": "mean of the train pairs: the figure the network must beat"})
@@ -32,9 +38,12 @@ def headline(angle: pd.DataFrame, rate: pd.DataFrame, noise: pd.DataFrame, trigg
                      "detail": (f"the premise; like to like (both blended onto the measured onset knee): "
                                 f"{r['ratio_adjusted']:.3f}, raw network / mean: {r['ratio_raw']:.3f}")})
         pr = getattr(paper, f"{joint}_r")
+        beats_r = bool(r["r_mean"] > r["mean_traj_r"])
         rows.append({"claim": f"{joint} Pearson r (network)", "paper_value": pr, "project_value": r["r_mean"],
-                     "project_sd": r["r_sd"], "unit": "", "holds": bool(r["r_mean"] >= pr), "source": src,
-                     "detail": f"mean trajectory r {r['mean_traj_r']:.3f}"})
+                     "project_sd": r["r_sd"], "baseline_value": r["mean_traj_r"], "unit": "",
+                     "holds": bool(r["r_mean"] >= pr) and beats_r, "source": src,
+                     "detail": (f"mean trajectory r {r['mean_traj_r']:.3f}: the network "
+                                f"{'beats' if beats_r else 'does NOT beat'} it")})
     r40 = rate[(rate["rate_hz"] >= 40 - 1e-9) & (rate["reference"] == "network")]
     best = r40.sort_values(["accuracy", "progress_rmse"], ascending=[False, True]).iloc[0]
     rows.append({"claim": "best method, network reference, 40 Hz: updates within 5 % >= 90 %",

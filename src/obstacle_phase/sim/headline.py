@@ -258,8 +258,9 @@ AWINDA_SYSTEM_PREFIX = "  on real IMU crossings, whole system (Awinda laps, held
 def awinda_system_rows(awinda: pd.DataFrame | None, path: str = "awinda/tables/headline.csv") -> list[dict]:
     """The Awinda whole-system headline's rows (``snakemake awinda``), each claim prefixed, for the main table.
 
-    A network RMSE row gets the mean trajectory's RMSE of the same joint (the row "... (mean trajectory ...")
-    as its ``baseline_value``, as the synthetic prediction rows carry theirs.
+    A row keeps the table's own ``baseline_value`` (the mean trajectory's figure beside a network row); a table
+    without that column gives a network RMSE row the mean trajectory's RMSE of the same joint (the row
+    "... (mean trajectory ...") as its ``baseline_value``, as the synthetic prediction rows carry theirs.
     """
     if awinda is None or not len(awinda):
         return []
@@ -274,7 +275,9 @@ def awinda_system_rows(awinda: pd.DataFrame | None, path: str = "awinda/tables/h
         row["holds"] = None if pd.isna(r["holds"]) else bool(r["holds"] in (True, "True", "true"))
         row["unit"] = "" if pd.isna(r["unit"]) else r["unit"]  # a unitless row (Pearson r) reads back as NaN
         claim = str(r["claim"])
-        if claim.endswith("normalised RMSE (network)"):
+        if "baseline_value" in awinda.columns and not pd.isna(r["baseline_value"]):
+            row["baseline_value"] = float(r["baseline_value"])
+        elif claim.endswith("normalised RMSE (network)"):
             joint = claim.split(" ", 1)[0]
             mean = awinda.loc[claims.str.startswith(f"{joint} normalised RMSE (mean trajectory"), "project_value"]
             row["baseline_value"] = float(mean.iloc[0]) if len(mean) else np.nan
