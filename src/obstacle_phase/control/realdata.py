@@ -2,9 +2,10 @@
 
 :func:`awinda_inputs` turns one MT Manager recording (8 Xsens MTw2 at 40 Hz: thighs, shanks, feet, pelvis, torso)
 into the controller's inputs for a chosen prosthetic side: that side's thigh and knee
-(:func:`obstacle_phase.io.awinda.sagittal_angles`) and the other (sound) foot's height, by strapdown
-integration of its IMU's vertical free acceleration (the sensor's acceleration rotated into ENU by its
-quaternion, gravity removed) with zero-velocity updates (:func:`obstacle_phase.kinematics.zupt_mask` on the
+(:func:`obstacle_phase.io.awinda.sagittal_angles`) and the other (sound) foot's height
+(:func:`obstacle_phase.realimu.foot.foot_height_mm`), by strapdown integration of its IMU's vertical free
+acceleration (the sensor's acceleration, its bias removed, rotated into ENU by its quaternion, gravity removed)
+with zero-velocity updates (:func:`obstacle_phase.kinematics.zupt_mask` on the
 angular rate derived from the quaternions, there is no gyroscope column, and the free acceleration;
 :func:`obstacle_phase.kinematics.strapdown_height_m`). Like the replay's, that height is an offline estimate.
 
@@ -20,21 +21,18 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
-
-G_MPS2 = 9.80665
 
 
 def awinda_inputs(folder: Path | str, mapping_xml: Path | str, prosthetic: str = "left",
                   gyro_threshold_radps: float = 1.0, acc_threshold_mps2: float = 2.0, window_s: float = 0.15,
                   min_stance_s: float = 0.05) -> dict:
     """``{t_s, thigh_deg, knee_deg, ankle_height_mm, rate_hz}`` of one recording, the sound side = the other."""
-    from scipy.spatial.transform import Rotation
-
     from obstacle_phase.errors import DataError
-    from obstacle_phase.io.awinda import angular_velocity_radps, load_awinda_session, sagittal_angles
-    from obstacle_phase.kinematics import strapdown_height_m, zupt_mask
+    from obstacle_phase.io.awinda import load_awinda_session, sagittal_angles
+    from obstacle_phase.realimu.foot import foot_height_mm
 
     if prosthetic not in ("left", "right"):
         raise DataError(f"prosthetic: expected 'left' or 'right', got {prosthetic!r}")
@@ -44,12 +42,11 @@ def awinda_inputs(folder: Path | str, mapping_xml: Path | str, prosthetic: str =
         raise DataError(f"{folder}: no {sound}_foot sensor in the recording; expected it for the sound ankle height")
     angles = sagittal_angles(session)
     foot = session[f"{sound}_foot"]
-    acc_enu = Rotation.from_quat(np.asarray(foot.quat_wxyz)[:, [1, 2, 3, 0]]).apply(np.asarray(foot.acc_mps2))
-    free = acc_enu - np.array([0.0, 0.0, G_MPS2])
-    gyro = angular_velocity_radps(foot.quat_wxyz, foot.t_s)
-    stance = zupt_mask(gyro, float(foot.rate_hz), gyro_threshold_radps, window_s, min_stance_s,
-                       free_acc_mps2=free, acc_threshold_mps2=acc_threshold_mps2)
-    height_mm = 1000.0 * strapdown_height_m(np.asarray(foot.t_s, float), free[:, 2], stance)
+    # the accelerometer's bias removed first (realimu.foot: the left foot sensor reads 11.7-13.3 m/s^2 at rest,
+    # without it Test 6 has no stance below acc_threshold_mps2 at all)
+    cfg = SimpleNamespace(zupt_gyro_threshold_radps=gyro_threshold_radps, zupt_acc_threshold_mps2=acc_threshold_mps2,
+                          zupt_window_s=window_s, zupt_min_stance_s=min_stance_s)
+    height_mm, _ = foot_height_mm(foot.t_s, foot.quat_wxyz, foot.acc_mps2, float(foot.rate_hz), cfg)
     t = angles["t_s"].to_numpy(float)
     return {"t_s": t, "thigh_deg": angles[f"{prosthetic}_thigh_deg"].to_numpy(float),
             "knee_deg": angles[f"{prosthetic}_knee_deg"].to_numpy(float),
