@@ -1,5 +1,10 @@
 """The lane-parallel DTW kernel (dtw.banded_open_end_simd): every lane bit for bit its own one-lane pass."""
 
+import json
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -97,19 +102,38 @@ def test_abandon_bound_cuts_only_when_no_lane_can_beat_it(mode, seed):
     assert cut.end == -1 and all(work.res[:, 1] == -1)
 
 
-def test_the_row_kernel_is_vector_code():
+_VECTOR_IR_PROBE = """
+import json
+import numpy as np
+from obstacle_phase.phase.dtw import COST_SEGMENT, LANES, NORM_PATH, Band, banded_open_end_simd, make_simd_work
+cs, rs = np.linspace(0, 30, 40), np.linspace(0, 40, 80)
+work = make_simd_work(rs.size)
+band = Band(2.0, 0.05, 1.0, COST_SEGMENT, NORM_PATH)
+banded_open_end_simd(cs, rs, 10, np.ones(LANES), np.zeros(LANES), np.full(LANES, 30.0), LANES, band, 10, 79,
+                     np.inf, work)
+# this call's signature: n_lanes a run-time int64 (numba also compiles the search's calls with a literal lane
+# count, where LLVM drops the unused width)
+sig = next(s for s in banded_open_end_simd.signatures if str(s[6]) == "int64")
+ir = banded_open_end_simd.inspect_llvm(sig)
+out = {}
+for width in (4, LANES):  # the narrow form (passes of up to 4 lanes) and the full one
+    vec = f"<{width} x double>"
+    out[width] = [f"fadd {vec}" in ir, f"select <{width} x i1>" in ir,
+                  any(f"fcmp {pred} {vec}" in ir for pred in ("ole", "oge", "olt", "ogt"))]
+print(json.dumps({"bytes": len(ir), "checks": out}))
+"""
+
+
+def test_the_row_kernel_is_vector_code(tmp_path):
     # the point of the kernel: one vector operation per cell for every lane (numba would otherwise emit scalar
-    # code: its SLP vectoriser is off), visible in the optimised LLVM IR
-    cs, rs = np.linspace(0, 30, 40), np.linspace(0, 40, 80)
-    work = make_simd_work(rs.size)
-    band = Band(2.0, 0.05, 1.0, COST_SEGMENT, NORM_PATH)
-    banded_open_end_simd(cs, rs, 10, np.ones(LANES), np.zeros(LANES), np.full(LANES, 30.0), LANES, band, 10, 79,
-                         np.inf, work)
-    # this call's signature: n_lanes a run-time int64 (numba also compiles the search's calls with a literal lane
-    # count, where LLVM drops the unused width)
-    sig = next(s for s in banded_open_end_simd.signatures if str(s[6]) == "int64")
-    ir = banded_open_end_simd.inspect_llvm(sig)
-    for width in (4, LANES):  # the narrow form (passes of up to 4 lanes) and the full one
-        vec = f"<{width} x double>"
-        assert f"fadd {vec}" in ir and f"select <{width} x i1>" in ir
-        assert any(f"fcmp {pred} {vec}" in ir for pred in ("ole", "oge", "olt", "ogt"))
+    # code: its SLP vectoriser is off), visible in the optimised LLVM IR. numba gives no IR for a function it
+    # loaded from its on-disk cache (an empty module and a warning), so the kernel is compiled in a child
+    # process with a cache directory of its own
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"))
+    run = subprocess.run([sys.executable, "-c", _VECTOR_IR_PROBE], env=env, capture_output=True, text=True,
+                         timeout=600, check=False)
+    assert run.returncode == 0, run.stderr[-2000:]
+    got = json.loads(run.stdout.strip().splitlines()[-1])
+    assert got["bytes"] > 10_000  # a compiled module, not the cached function's empty one
+    for width, (fadd, select, fcmp) in got["checks"].items():
+        assert fadd and select and fcmp, (width, got["checks"])
