@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 
@@ -25,24 +24,9 @@ def synthetic_recording(tmp_path_factory):
 def mean_model(tmp_path_factory):
     """A model that predicts the default data's mean training trajectory (an untrained network whose output
     stage starts at the mean), saved as model.pt and exported to model.onnx: a real predictor file, fast."""
-    torch = pytest.importorskip("torch")
+    pytest.importorskip("torch")
     pytest.importorskip("onnxruntime")
     pytest.importorskip("onnx")
-    from obstacle_phase.model import genome as G
-    from obstacle_phase.model.config import ModelConfig
-    from obstacle_phase.model.network import Normalisation, Shapes, build_network
-    from obstacle_phase.model.onnx import export_onnx
-    from obstacle_phase.model.predictor import Predictor
-    from obstacle_phase.pipeline import default_data
+    from mean_model import write_mean_model
 
-    ds, _, _ = default_data()
-    tr = np.asarray(ds.split) == "train"
-    norm = Normalisation.from_training(ds.ankle_height_mm[tr], ds.pre_thigh_deg[tr], ds.leg_length_mm[tr],
-                                       ds.thigh_deg[tr], ds.knee_deg[tr])
-    shapes = Shapes(ds.ankle_height_mm.shape[1], ds.pre_thigh_deg.shape[1], ds.thigh_deg.shape[1])
-    torch.manual_seed(0)
-    net = build_network(G.Genome((G.LayerGene("dense", 16, "tanh", 0.0),), 1), ModelConfig(), shapes, norm)
-    folder = tmp_path_factory.mktemp("model")
-    Predictor(net, ModelConfig(), {"fixture": "mean_model"}).save(folder / "model.pt")
-    export_onnx(folder / "model.pt", folder / "model.onnx")
-    return folder / "model.onnx"
+    return write_mean_model(tmp_path_factory.mktemp("model"))
