@@ -127,6 +127,9 @@ def test_real_workbook_reads_with_swings_in_the_published_ranges():
     table = load_xu_swings(REAL, subjects=["AB01"])
     assert set(table.limb) == {"left", "right"}
     assert set(table.height_mm) == {0, 75, 150, 225, 300}
-    # README: swing starts near the hip minimum at about 45-60 % of the cycle (36-58 % measured), ends ~100 %
+    # README: swing starts near the hip minimum at about 45-60 % of the cycle, ends ~100 %: the median start in
+    # that band, every start within 15 points below and 5 above it (the README's "about"; a wrong column or a
+    # cycle cut elsewhere moves the starts by tens of points)
+    assert 45 <= table.swing_start_idx.median() <= 60, table.swing_start_idx.median()
     assert table.swing_start_idx.between(30, 65).all()
     assert table.swing_end_idx.between(90, 100).all()

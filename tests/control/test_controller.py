@@ -84,7 +84,7 @@ def test_with_the_recorded_trajectory_as_prediction_the_crossing_knee_follows_th
     knee = np.array([c.knee_set_point_deg for c in cmds])
     # errors come from the estimated progress only. The generator's knee follows the real crossing curves
     # (about 200 deg per swing on average, peaks 300-440), so the estimator's ~6 % progress RMSE on these
-    # swings gives ~10 deg; 12 deg bounds it (the old generator's flatter swings: 8)
+    # swings gives ~10 deg; 12 deg bounds it (6 % of a 200 deg swing)
     err = knee[crossing] - w["knee_deg"][crossing]
     assert np.sqrt(np.mean(err ** 2)) < 12.0
 

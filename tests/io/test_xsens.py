@@ -86,7 +86,8 @@ def test_derived_free_acceleration_of_a_known_motion_matches(tmp_path):
     err = (rot_est * rot_true.inv()).as_rotvec()
     tilt_deg = np.degrees(np.hypot(err[:, 0], err[:, 1]))
     # Madgwick (gain 0.033) lets the linear acceleration (up to 2.4 m/s^2, i.e. a 14 deg apparent tilt of
-    # gravity) pull the estimate only slowly: measured peak tilt error ~1.4 deg. Bound it at 2 deg.
+    # gravity) pull the estimate only slowly: bound 2 deg, a seventh of what a filter that trusts the
+    # accelerometer's direction would show (and the tilt that the free-acceleration bounds below allow)
     assert tilt_deg.max() < 2.0
     e = d.imu.free_acc_mps2 - free_true
     rmse = np.sqrt((e**2).mean(axis=0))

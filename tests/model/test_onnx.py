@@ -25,7 +25,8 @@ from obstacle_phase.model.predictor import Predictor
 from obstacle_phase.model.train import train_network
 
 #: the brief's parity bound: ONNX and torch predictions agree within this on every test trial, deg. Both
-#: run float32; measured differences are ~1e-6 deg (rounding of reordered sums), so 1e-4 has ample margin
+#: run float32, whose rounding of reordered sums is ~1e-6 deg at these magnitudes (eps 1.2e-7 times tens of
+#: degrees), so 1e-4 has ample margin
 #: while any real difference in the graph (a wrong normalisation, a dropped layer) is degrees.
 PARITY_DEG = 1e-4
 

@@ -47,15 +47,13 @@ def costs():
 def test_heuristic_finds_a_cost_within_1_percent_of_the_grid_on_the_default_trials(costs):
     h, g = costs[:, 0], costs[:, 1]
     assert len(h) > 500
-    # measured: mean cost heuristic 0.171, grid 0.186 deg per path cell (the heuristic's continuous s_x and
-    # s_y beat the grid's steps); per update it is within 1 % of the grid or better for ~88 % of the updates
+    # the heuristic's continuous s_x and s_y can beat the grid's steps, never lose by more than its 1 % goal on
+    # average; per update it is within 1 % of the grid or better for most (> 80 %) of the updates
     assert h.mean() <= 1.01 * g.mean()
     assert np.median(h / np.maximum(g, 1e-12)) <= 1.01
     assert np.mean(h <= 1.01 * g + 1e-9) > 0.8
 
 
-# (was a strict xfail, heuristic 0.91 % vs grid 0.71 %: with the Kiel pelvic tilt in the generator's crossing
-# swings, helper kiel, the first 6 default test trials give 0.52 % vs 0.72 %)
 def test_heuristic_progress_is_as_accurate_as_the_grid():
     trials = D.test_trials()[:6]
     err = {}

@@ -79,8 +79,9 @@ def test_a_false_onset_past_the_early_restart_window_is_dropped_when_the_thigh_f
 
 
 def test_noise_is_averaged_better_than_by_the_papers_estimator():
-    # sigma 2 deg at 150 Hz on 6 random profiles, exact reference: the tracker's pooled RMSE is below the
-    # paper's estimator's (measured 2.2 % vs 6.2 % when written; both under 10 %)
+    # sigma 2 deg at 150 Hz on 6 random profiles, exact reference: the tracker, which averages the noise over
+    # its belief, must at least halve the paper's estimator's pooled RMSE (a single-path DTW follows the noise);
+    # both under 10 %
     rng = np.random.default_rng(11)
     errs = {"tracker": [], "paper": []}
     for k in range(6):
@@ -94,7 +95,7 @@ def test_noise_is_averaged_better_than_by_the_papers_estimator():
             m = (t >= 1.3) & (t <= 1.3 + prof.duration_s)
             errs[name].append(r["progress"][m] - p[m])
     rm = {k: _rmse(np.concatenate(v)) for k, v in errs.items()}
-    assert rm["tracker"] < rm["paper"] < 0.10, rm
+    assert rm["tracker"] < 0.5 * rm["paper"] and rm["paper"] < 0.10, rm
 
 
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), 1e12, "x", None])
@@ -169,8 +170,8 @@ def test_the_occupied_ranges_drop_no_mass_the_full_grid_would_keep():
 @pytest.mark.parametrize("gain", [0.7, 1.45])
 def test_a_swing_whose_rise_is_far_from_the_references_is_still_tracked_by_the_amplitude_tails(gain):
     # a rise 0.7x / 1.45x the reference's lies beyond the core amplitude grid (0.85-1.15): the tails keep the
-    # progress RMSE at 6-8 % (measured 7.9 / 6.2 %); with no tails it is 13-16 % (progress pinned near the
-    # reference's peak while the measured thigh is beyond any amplitude the grid holds)
+    # progress RMSE under 9 %; with no tails it is at least 1.5x that (progress pinned near the reference's
+    # peak while the thigh is beyond any amplitude the grid holds)
     big = P.SwingProfile(duration_s=0.8, min_deg=-12.0, peak_deg=-12.0 + 72.0 * gain, peak_at=0.7,
                          end_deg=-12.0 + 52.0 * gain)
     t, y, p = P.stream(big)

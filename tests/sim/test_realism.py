@@ -206,8 +206,8 @@ def test_kiel_swings_find_roles_durations_pelvis_speed_and_foot_events(tmp_path)
         assert got[role]["pelvis_speed_mps"] == pytest.approx(px_mps[on].mean(), rel=0.02)
         # foot events: the model's foot leaves at t_off and lands flat at t_land, at rest at both ends, so
         # the 20 mm / 0.2 m/s ground band holds it on the ground a little after toe-off and from a little
-        # before the landing (measured: trailing toe 37 ms, its slowest lift; landings 9-18 ms), the detection
-        # smoothing blurs each by a frame or two (lead toe-off: -5 ms)
+        # before the landing, by up to 50 ms (the time a foot rising at 0.4 m/s takes to leave the 20 mm band), and the detection
+        # smoothing blurs each by a frame or two (10 ms at 200 Hz, the lower bound)
         assert -0.01 <= got[role]["toe_off_t_s"] - swings[kind].t_off_s <= 0.05
         assert -0.01 <= swings[kind].t_land_s - got[role]["heel_strike_t_s"] <= 0.05
 

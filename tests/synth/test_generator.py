@@ -340,11 +340,22 @@ def _values(trials, key):
     return np.array([t.params[key] for t in trials])
 
 
+#: the one real crossing's trailing malleolus-obstacle distance, mm (Kiel 2021 sub-pp003 obstacleHigh, the
+#: realism table's "real" column, docs/notes/realism.md)
+KIEL_TRAILING_MALLEOLUS_MM = 220.0
+
+
 def test_trailing_malleolus_passes_the_obstacle_near_the_published_distance(default_trials):
-    # published: 8-11 cm (J Sports Sci Med 2014). The trailing swing follows real joint curves and its foot
-    # path is an outcome: the median nearest approach within 5 cm of 9.5 cm (measured 12 cm)
+    # The trailing swing follows real joint curves and its foot path is an outcome. Its median nearest approach
+    # must lie in the realism table's band (validation.foot_rows): the published 8-11 cm (J Sports Sci Med
+    # 2014, validation.PUBLISHED_MALLEOLUS_MM) widened to the one real crossing's 220 mm. A foot path through
+    # the obstacle (0) or grazing it fails the lower end.
+    from obstacle_phase.synth.validation import PUBLISHED_MALLEOLUS_MM
+
+    lo, hi = PUBLISHED_MALLEOLUS_MM["trailing"]
+    lo, hi = min(lo, KIEL_TRAILING_MALLEOLUS_MM), max(hi, KIEL_TRAILING_MALLEOLUS_MM)
     d = _values(default_trials, "trail_malleolus_obstacle_mm")
-    assert abs(np.median(d) - 95.0) < 50.0, np.median(d)
+    assert lo <= np.median(d) <= hi, (np.median(d), lo, hi)
 
 
 def test_lead_ankle_peak_is_the_truth_columns_maximum(default_trials):
