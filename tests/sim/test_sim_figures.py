@@ -37,16 +37,50 @@ def test_fig6_png_and_pdf_with_the_inset(tmp_path):
     assert pdf[:4] == b"%PDF" and b"Fig. 6" in pdf  # the caption sits in the PDF's title metadata
 
 
+def _lines_by_label(ax) -> dict:
+    """``{legend label: (x, y)}`` of one axis: each method's data line (an errorbar's or a plain line)."""
+    out = {}
+    for handle, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+        line = handle.lines[0] if hasattr(handle, "lines") else handle  # ErrorbarContainer -> its data line
+        assert lab not in out, f"{lab} drawn twice"
+        out[lab] = (np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float))
+    return out
+
+
 @pytest.mark.parametrize("which", ["rate", "noise"])
-def test_method_figures_draw_one_line_per_method(tmp_path, which):
+def test_method_figures_draw_one_line_per_method(tmp_path, which, monkeypatch):
+    """Each panel holds one line per method, labelled with the method's name, whose points are the table's:
+    a method left out, drawn twice, or drawn from another column fails."""
+    from obstacle_phase.figures import noise_baselines as noise_mod
+    from obstacle_phase.figures import rate as rate_mod
+    from obstacle_phase.figures._methods import label
+
+    module = rate_mod if which == "rate" else noise_mod
+    drawn = []
+    save = module.save_figure
+    monkeypatch.setattr(module, "save_figure", lambda fig, *a, **k: (drawn.append(fig), save(fig, *a, **k)))
     if which == "rate":
-        rows = [{"rate_hz": r, "method": m, "accuracy": 1.0, "accuracy_sd": 0.0, "progress_rmse": 0.02,
-                 "progress_rmse_sd": 0.001, "knee_rmse_deg": 3.0, "knee_rmse_deg_sd": 0.2, "tolerance": 0.05}
-                for r in (25.0, 150.0) for m in METHODS]
-        plot_rate(pd.DataFrame(rows), PLOT, png=tmp_path / "r.png")
+        rows = [{"rate_hz": r, "method": m, "accuracy": 0.9 - 0.01 * i, "accuracy_sd": 0.0,
+                 "progress_rmse": 0.02 + 0.001 * i + 1e-5 * r, "progress_rmse_sd": 0.001,
+                 "knee_rmse_deg": 3.0 + i, "knee_rmse_deg_sd": 0.2, "tolerance": 0.05}
+                for r in (25.0, 150.0) for i, m in enumerate(METHODS)]
+        table, x, panels = pd.DataFrame(rows), "rate_hz", [("accuracy", 100), ("progress_rmse", 100),
+                                                            ("knee_rmse_deg", 1)]
+        plot_rate(table, PLOT, png=tmp_path / "r.png")
     else:
-        plot_noise_baselines(noise_summary(), PLOT, png=tmp_path / "r.png")
+        table, x, panels = noise_summary(), "sigma_deg", [("progress_rmse", 100), ("accuracy", 100)]
+        plot_noise_baselines(table, PLOT, png=tmp_path / "r.png")
     assert mpimg.imread(tmp_path / "r.png").shape[0] > 100
+    (fig,) = drawn
+    axes = [ax for ax in fig.axes if ax.get_legend_handles_labels()[1]]
+    assert len(axes) == len(panels)
+    for ax, (key, scale) in zip(axes, panels, strict=True):
+        lines = _lines_by_label(ax)
+        assert sorted(lines) == sorted(label(m) for m in METHODS), (key, sorted(lines))
+        for m in METHODS:
+            g = table[table["method"] == m].sort_values(x)
+            np.testing.assert_allclose(lines[label(m)][0], g[x], err_msg=f"{key} {m}")
+            np.testing.assert_allclose(lines[label(m)][1], scale * g[key], err_msg=f"{key} {m}")
 
 
 def test_headline_markdown_states_the_source_and_verdicts(tmp_path):
