@@ -30,16 +30,14 @@ def costs():
             args = seen.pop("args", None)
             if not o.onset or args is None:
                 continue
-            cs, rs, l1, m, cs_start, rs_start = args[:6]
-            end_lo, end_hi = args[15], args[16]
+            pb = args[0]
             out = np.zeros(OUT_LEN)
             # the grid without t_y offsets (one t_y: the aligned value)
             spec = pack_spec(SearchSpec(c.sy_min, c.sy_max, c.sy_prior_deg, c.sx_probe_samples, c.tie_iterations,
                                         False, 0.0, c.max_evaluations, c.sy_grid_step, c.sx_grid_step_samples, 1,
                                         Band(c.band_min_samples, c.band_fraction, c.warp_penalty_deg,
                                              est._cost_mode, est._norm)))
-            grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, make_work(1, rs.size),
-                        make_scratch(), out)
+            grid_search(pb, spec, make_work(1, pb.rs.size), make_scratch(), out)
             pairs.append((o.cost, out[0]))
     return np.array(pairs)
 

@@ -138,15 +138,18 @@ def test_the_occupied_ranges_drop_no_mass_the_full_grid_would_keep():
                          expected_swing_s=PROF.duration_s)
     seen = []
 
-    def checked(bel, lo, hi, res, *rest):
-        full = [bel.copy(), np.zeros_like(lo), np.full_like(hi, bel.shape[2] - 1), res.copy()]
-        extra = [a.copy() if isinstance(a, np.ndarray) else a for a in rest]
-        ok_full = T._step_kernel(*full, *extra)
-        ok = T._step_kernel(bel, lo, hi, res, *rest)
-        out, out_full = rest[17], extra[17]
+    def checked(f, i, *sample):
+        full_f, full_i = f.copy(), i.copy()
+        bel, lo, hi, res = T._carve.py_func(f, i)[0]
+        full = T._carve.py_func(full_f, full_i)[0]
+        full.lo[:] = 0
+        full.hi[:] = bel.shape[2] - 1
+        ok_full = T._step_kernel(full_f, full_i, *sample)
+        ok = T._step_kernel(f, i, *sample)
+        out, out_full = T._carve.py_func(f, i)[2].out, T._carve.py_func(full_f, full_i)[2].out
         assert ok == ok_full
-        np.testing.assert_allclose(bel, full[0], rtol=1e-9, atol=1e-15)
-        np.testing.assert_allclose(res, full[3], rtol=1e-9, atol=1e-15)
+        np.testing.assert_allclose(bel, full.bel, rtol=1e-9, atol=1e-15)
+        np.testing.assert_allclose(res, full.res, rtol=1e-9, atol=1e-15)
         np.testing.assert_allclose(out, out_full, rtol=1e-9, atol=1e-12)
         inside = np.zeros(bel.shape, dtype=bool)
         for si, ri in np.ndindex(lo.shape):

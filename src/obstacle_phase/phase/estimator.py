@@ -110,7 +110,9 @@ from obstacle_phase.phase.onset import NEW_MIN, ONSET, OnsetDetector
 from obstacle_phase.phase.search import (
     OUT_LEN,
     SCRATCH_ROWS,
+    Problem,
     SearchSpec,
+    Start,
     grid_search,
     heuristic_search,
     pack_spec,
@@ -302,8 +304,9 @@ def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
     out = a[o:o + OUT_LEN]
     o = int(a[_O_SPEC])
     spec = a[o:o + int(a[_N_SPEC])]
+    pb = Problem(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi)
     if a[_GRID] != 0.0:
-        grid(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, Work(rows, plen1, seg, res), scratch, out)
+        grid(pb, spec, Work(rows, plen1, seg, res), scratch, out)
     else:
         short_first = int(a[_SHORT_FIRST])
         first_updates = updates < short_first
@@ -317,12 +320,12 @@ def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
             sy_step, sy_min_step = a[_SY_STEP_FIRST], a[_SY_MIN_FIRST]
         else:
             sy_step, sy_min_step = a[_SY_STEP_TRACK], a[_SY_MIN_TRACK]
-        heuristic(cs, rs, l1, m, cs_start, rs_start, a[_PREV_SY], nm0, a[_PREV_DTY], coarse,
-                  0 if first_updates else scan_points,
-                  # after a poor match the whole s_y scan runs (a drifted s_y is rescued at once)
-                  scan_points if rescan else scan_per_update,
-                  updates * scan_per_update, sy_step, sy_min_step, end_lo, end_hi, spec,
-                  Work(rows, plen1, seg, res), SimdWork(srows, splen, sseg, slanep, sres), scratch, out)
+        start = Start(a[_PREV_SY], nm0, a[_PREV_DTY], coarse, 0 if first_updates else scan_points,
+                      # after a poor match the whole s_y scan runs (a drifted s_y is rescued at once)
+                      scan_points if rescan else scan_per_update,
+                      updates * scan_per_update, sy_step, sy_min_step)
+        heuristic(pb, start, spec, Work(rows, plen1, seg, res), SimdWork(srows, splen, sseg, slanep, sres), scratch,
+                  out)
     a[_UPDATES] = updates + 1
     cost = out[0]
     end = int(out[1])

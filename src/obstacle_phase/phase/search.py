@@ -121,17 +121,76 @@ def unpack_spec(a):
                       Band(a[11], a[12], a[13], int(a[14]), int(a[15])))
 
 
+class Problem(NamedTuple):
+    """One update's match problem: the two sequences and where a match may end."""
+
+    #: CS' (l1 + n,): the transition, then the measured thigh resampled, deg
+    cs: np.ndarray
+    #: RS' (l1 + m,): the transition, then the reference thigh, deg
+    rs: np.ndarray
+    #: the transition's length, samples
+    l1: int
+    #: the reference's length, samples
+    m: int
+    #: the measured start value the t_y alignment maps the reference's onto, deg
+    cs_start: float
+    #: the reference's start value, deg
+    rs_start: float
+    #: the admissible ends, indices into RS' (inclusive)
+    end_lo: int
+    end_hi: int
+
+
+class Start(NamedTuple):
+    """Where :func:`heuristic_search` starts, and what it scans, this update."""
+
+    #: the previous update's s_y
+    sy0: float
+    #: its window n' predicted forward at constant speed, samples
+    nm0: float
+    #: its t_y offset, deg
+    dty0: float
+    #: windows of the coarse scan (<= 1: none)
+    coarse_points: int
+    #: the s_y scan's grid points (<= 1: no scan)
+    sy_scan_points: int
+    #: of which this update visits this many ...
+    sy_scan_count: int
+    #: ... from this one on (rotating)
+    sy_scan_offset: int
+    #: the compass search's first s_y step and its finest
+    sy_step: float
+    sy_min_step: float
+
+
+class _Round(NamedTuple):
+    """One compass round (:func:`_compass_lanes`): from (sy, dty) at steps (ssy, sty), ``n_dirs`` directions
+    starting with ``last_dir``, ``back`` (-1: none) left out."""
+
+    sy: float
+    dty: float
+    ssy: float
+    sty: float
+    n_dirs: int
+    last_dir: int
+    back: int
+
+
 @nb.njit(cache=True, nogil=True, inline="always")
 def _ty(rs_start, cs_start, s_y, dty):
     return rs_start - (cs_start + dty) / s_y
 
 
 @nb.njit(cache=True, nogil=True, inline="always")
-def _one_pass(cs, rs, l1, s_y, t_y, nm, band, end_lo, end_hi, abandon_at, work, one_sy, one_ty):
-    """One DTW pass (lane 0 of ``work``) for one transform: ``(cost, end, raw, frac)``."""
+def _one_pass(pb, band, s_y, t_y, nm, abandon_at, work, scratch):
+    """One DTW pass of the :class:`Problem` ``pb`` (lane 0 of ``work``) for one transform: ``(cost, end, raw,
+    frac)``."""
+    one_sy = scratch[_S_ONE_SY]
+    one_ty = scratch[_S_ONE_TY]
     one_sy[0] = s_y
     one_ty[0] = t_y
-    return banded_open_end_lanes(cs, rs, l1, one_sy, one_ty, 1, nm, band, end_lo, end_hi, abandon_at, work)
+    return banded_open_end_lanes(pb.cs, pb.rs, pb.l1, one_sy, one_ty, 1, nm, band, pb.end_lo, pb.end_hi, abandon_at,
+                                 work)
 
 
 @nb.njit(cache=True, nogil=True)
@@ -144,17 +203,16 @@ def _clip(v, lo, hi):
 
 
 @nb.njit(cache=True, nogil=True)
-def grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, work, scratch, out):
-    """Exhaustive search over the (s_y, s_x, t_y) grid; writes the best match into ``out`` (:class:`Match`).
-    ``spec``: a :func:`pack_spec` array; ``work``: a :class:`obstacle_phase.phase.dtw.Work` (one lane or more);
-    ``scratch``: :func:`make_scratch`'s array."""
+def grid_search(pb, spec, work, scratch, out):
+    """Exhaustive search over the (s_y, s_x, t_y) grid of the :class:`Problem` ``pb``; writes the best match
+    into ``out`` (:class:`Match`). ``spec``: a :func:`pack_spec` array; ``work``: a
+    :class:`obstacle_phase.phase.dtw.Work` (one lane or more); ``scratch``: :func:`make_scratch`'s array."""
+    m, cs_start, rs_start = pb.m, pb.cs_start, pb.rs_start
     sp = unpack_spec(spec)
     sy_min, sy_max, sy_step, nm_step = sp.sy_min, sp.sy_max, sp.sy_grid_step, sp.sx_grid_step_samples
     ty_points = sp.ty_grid_points if sp.ty_search else 1
     ty_range = sp.ty_range_deg
     band = sp.band
-    one_sy = scratch[_S_ONE_SY]
-    one_ty = scratch[_S_ONE_TY]
     n_sy = int(np.floor((sy_max - sy_min) / sy_step + 1e-9)) + 1
     n_nm = int(np.floor((m - 1.0) / nm_step + 1e-9)) + 1
     best = np.inf
@@ -172,8 +230,7 @@ def grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, work, s
             for q in range(ty_points):
                 dty = 0.0 if ty_points == 1 else -ty_range + 2.0 * ty_range * q / (ty_points - 1)
                 t_y = _ty(rs_start, cs_start, s_y, dty)
-                c, e, raw, fr = _one_pass(cs, rs, l1, s_y, t_y, nm, band, end_lo, end_hi, np.inf, work, one_sy,
-                                          one_ty)
+                c, e, raw, fr = _one_pass(pb, band, s_y, t_y, nm, np.inf, work, scratch)
                 evals += 1
                 c += sp.sy_prior_deg * abs(s_y - 1.0)
                 if c < best:
@@ -192,24 +249,25 @@ def grid_search(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi, spec, work, s
 
 
 @nb.njit(cache=True, nogil=True)
-def _eval_tied(cs, rs, l1, m, cs_start, rs_start, sy, nm, dty, sp, end_lo, end_hi, work, one_sy, one_ty, res):
-    """Evaluate s_y with the window tied to the match: n' is moved to the end the DTW found and re-evaluated
+def _eval_tied(pb, sp, sy, nm, dty, work, scratch, res):
+    """Evaluate s_y (at the t_y offset ``dty``, first window ``nm``) with the window tied to the match: n' is moved to the end the DTW found and re-evaluated
     (at most ``tie_iterations`` times) while that lowers the cost. Writes ``res = [cost, end, frac, n', raw]``
     and returns the number of DTW passes.
 
     Why: the cost has a narrow diagonal valley in (s_y, n') (a larger amplitude with a shorter window fits the
     newest value about as well), and a search that moves s_y with n' held still falls off it. Moving n' to the
     end the match itself chose follows the valley with one or two extra passes."""
-    t_y = _ty(rs_start, cs_start, sy, dty)
-    c, e, raw, fr = _one_pass(cs, rs, l1, sy, t_y, nm, sp.band, end_lo, end_hi, np.inf, work, one_sy, one_ty)
-    return 1 + _tie_continue(cs, rs, l1, m, sy, t_y, nm, c, e, raw, fr, sp, end_lo, end_hi, work, one_sy, one_ty,
-                             res)
+    t_y = _ty(pb.rs_start, pb.cs_start, sy, dty)
+    first = _one_pass(pb, sp.band, sy, t_y, nm, np.inf, work, scratch)
+    return 1 + _tie_continue(pb, sp, sy, t_y, nm, first, work, scratch, res)
 
 
 @nb.njit(cache=True, nogil=True)
-def _tie_continue(cs, rs, l1, m, sy, t_y, nm, c, e, raw, fr, sp, end_lo, end_hi, work, one_sy, one_ty, res):
-    """The tie iterations of :func:`_eval_tied` after its first pass ``(c, e, raw, fr)`` at ``(sy, t_y, nm)``;
-    writes ``res`` and returns the number of extra DTW passes."""
+def _tie_continue(pb, sp, sy, t_y, nm, first, work, scratch, res):
+    """The tie iterations of :func:`_eval_tied` after its first pass ``first = (c, e, raw, fr)`` at
+    ``(sy, t_y, nm)``; writes ``res`` and returns the number of extra DTW passes."""
+    l1, m = pb.l1, pb.m
+    c, e, raw, fr = first
     passes = 0
     best_c, best_e, best_fr, best_nm, best_raw = c, e, fr, nm, raw
     for _ in range(sp.tie_iterations):
@@ -218,7 +276,7 @@ def _tie_continue(cs, rs, l1, m, sy, t_y, nm, c, e, raw, fr, sp, end_lo, end_hi,
         nm1 = _clip(best_e + best_fr - l1 + 1.0, 1.0, float(m))
         if abs(nm1 - best_nm) < 0.25:
             break
-        c, e, raw, fr = _one_pass(cs, rs, l1, sy, t_y, nm1, sp.band, end_lo, end_hi, np.inf, work, one_sy, one_ty)
+        c, e, raw, fr = _one_pass(pb, sp.band, sy, t_y, nm1, np.inf, work, scratch)
         passes += 1
         if c < best_c:
             best_c, best_e, best_fr, best_nm, best_raw = c, e, fr, nm1, raw
@@ -233,12 +291,18 @@ def _tie_continue(cs, rs, l1, m, sy, t_y, nm, c, e, raw, fr, sp, end_lo, end_hi,
 
 
 @nb.njit(cache=True, nogil=True)
-def _ties_lockstep(cs, rs, l1, m, n, lane_sy, lane_ty, nm0, first, sp, end_lo, end_hi, swork, scratch):
+def _ties_lockstep(pb, sp, n, swork, scratch):
     """:func:`_tie_continue` for ``n`` lanes at once: lane q's chain starts from its first pass ``first[q]``
-    (``Work.res`` columns) at ``(lane_sy[q], lane_ty[q], nm0[q])``; every tie iteration of every lane whose chain
+    (``Work.res`` columns, scratch rows _S_RES ..) at ``(lane_sy[q], lane_ty[q], nm0[q])`` (scratch rows _S_LSY,
+    _S_LTY, _S_LNM); every tie iteration of every lane whose chain
     still runs is one lane of one :func:`banded_open_end_simd` sweep. Writes lane q's :func:`_eval_tied` result
     into ``scratch[_S_TIE + q]`` and its number of tie passes into ``scratch[_S_PASSES, q]`` (each exactly what
     :func:`_tie_continue` gives for that lane alone); returns the number of sweeps."""
+    l1, m = pb.l1, pb.m
+    lane_sy = scratch[_S_LSY]
+    lane_ty = scratch[_S_LTY]
+    nm0 = scratch[_S_LNM]
+    first = scratch[_S_RES:_S_RES + LANES, 0:4]
     st = scratch[_S_TIE:_S_TIE + LANES]
     passes = scratch[_S_PASSES]
     running = scratch[_S_RUNNING]
@@ -274,7 +338,7 @@ def _ties_lockstep(cs, rs, l1, m, n, lane_sy, lane_ty, nm0, first, sp, end_lo, e
             k += 1
         if k == 0:
             break
-        banded_open_end_simd(cs, rs, l1, s_sy, s_ty, s_nm, k, sp.band, end_lo, end_hi, np.inf, swork)
+        banded_open_end_simd(pb.cs, pb.rs, l1, s_sy, s_ty, s_nm, k, sp.band, pb.end_lo, pb.end_hi, np.inf, swork)
         sweeps += 1
         res = swork.res
         for s in range(k):
@@ -295,11 +359,13 @@ def _ties_lockstep(cs, rs, l1, m, n, lane_sy, lane_ty, nm0, first, sp, end_lo, e
 
 
 @nb.njit(cache=True, nogil=True)
-def _compass_lanes(sy, dty, ssy, sty, n_dirs, last_dir, back, sy_min, sy_max, ty_range, rs_start, cs_start, scratch,
-                   first):
-    """The candidates of one compass round from (sy, dty) at steps (ssy, sty), in the order the round takes them,
-    into the lanes ``first, first + 1, ...`` of ``scratch`` (rows _S_LSY, _S_LTY, _S_LDTY, _S_LDIR); returns
-    their number."""
+def _compass_lanes(pb, sp, rnd, scratch, first):
+    """The candidates of the compass round ``rnd`` (:class:`_Round`), in the order the round takes them, into the
+    lanes ``first, first + 1, ...`` of ``scratch`` (rows _S_LSY, _S_LTY, _S_LDTY, _S_LDIR); returns their
+    number."""
+    sy, dty, ssy, sty, n_dirs, last_dir, back = rnd
+    sy_min, sy_max, ty_range = sp.sy_min, sp.sy_max, sp.ty_range_deg
+    rs_start, cs_start = pb.rs_start, pb.cs_start
     n = 0
     for r in range(n_dirs):
         # the last successful direction first; once one direction improves, take it (opportunistic)
@@ -328,21 +394,20 @@ def _compass_lanes(sy, dty, ssy, sty, n_dirs, last_dir, back, sy_min, sy_max, ty
 
 
 @nb.njit(cache=True, nogil=True)
-def _first_passes(cs, rs, l1, n, band, end_lo, end_hi, swork, scratch):
+def _first_passes(pb, band, n, swork, scratch):
     """One lane-parallel sweep of the ``n`` lanes in scratch rows _S_LSY, _S_LTY, _S_LNM; their results into rows
     _S_RES .. (the tie sweeps reuse the kernel's result rows)."""
-    banded_open_end_simd(cs, rs, l1, scratch[_S_LSY], scratch[_S_LTY], scratch[_S_LNM], n, band, end_lo, end_hi,
-                         np.inf, swork)
+    banded_open_end_simd(pb.cs, pb.rs, pb.l1, scratch[_S_LSY], scratch[_S_LTY], scratch[_S_LNM], n, band, pb.end_lo,
+                         pb.end_hi, np.inf, swork)
     for q in range(n):
         for c in range(4):
             scratch[_S_RES + q, c] = swork.res[q, c]
 
 
 @nb.njit(cache=True, nogil=True)
-def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_points, sy_scan_points,
-                     sy_scan_count, sy_scan_offset, sy_step, sy_min_step, end_lo, end_hi, spec, work, swork, scratch,
-                     out):
-    """Coarse-to-fine search for the best (s_y, s_x, t_y); writes the best match into ``out`` (see module).
+def heuristic_search(pb, start, spec, work, swork, scratch, out):
+    """Coarse-to-fine search for the best (s_y, s_x, t_y) of the :class:`Problem` ``pb`` from the :class:`Start`
+    ``start``; writes the best match into ``out`` (see module).
 
     1. Start from ``(sy0, nm0)``, the previous update's s_y and its window predicted forward at constant
        speed. ``sy_scan_points > 1``: also scan s_y over its whole range (tied windows) and start from the
@@ -363,15 +428,15 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
     Candidates are then taken in the sequential order, so every result is that of the sequential search, and
     ``evaluations`` counts the passes it computes (``lanes_computed`` the lanes actually computed).
     """
+    m, cs_start, rs_start = pb.m, pb.cs_start, pb.rs_start
+    (sy0, nm0, dty0, coarse_points, sy_scan_points, sy_scan_count, sy_scan_offset, sy_step,
+     sy_min_step) = start
     sp = unpack_spec(spec)
     sy_min, sy_max, sx_probe = sp.sy_min, sp.sy_max, sp.sx_probe_samples
     ty_search, ty_range, max_evals = sp.ty_search, sp.ty_range_deg, sp.max_evaluations
     band = sp.band
     # the work arrays: rows of ``scratch`` (:func:`make_scratch`)
     res = scratch[_S_TIED]
-    one_sy = scratch[_S_ONE_SY]
-    one_ty = scratch[_S_ONE_TY]
-    lane_res = scratch[_S_RES:_S_RES + LANES, 0:4]
     lane_sy = scratch[_S_LSY]
     lane_ty = scratch[_S_LTY]
     lane_dty = scratch[_S_LDTY]
@@ -406,9 +471,8 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
     lane_nm[2] = _clip(nm + sx_probe, 1.0, float(m))
     # a longer forward probe: the window cost is not convex in n' (a flat start, a plateau)
     lane_nm[3] = _clip(nm + 2.5 * sx_probe, 1.0, float(m))
-    _first_passes(cs, rs, l1, 4, band, end_lo, end_hi, swork, scratch)
-    sweeps = 1 + _ties_lockstep(cs, rs, l1, m, 4, lane_sy, lane_ty, lane_nm, lane_res, sp, end_lo, end_hi, swork,
-                                scratch)
+    _first_passes(pb, band, 4, swork, scratch)
+    sweeps = 1 + _ties_lockstep(pb, sp, 4, swork, scratch)
     computed = 4
     for k in range(4):
         tie = scratch[_S_TIE + k]
@@ -428,13 +492,11 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
         tsy = sy_min + (sy_max - sy_min) * q / (sy_scan_points - 1)
         lane_sy[0] = tsy
         lane_ty[0] = _ty(rs_start, cs_start, tsy, dty)
-        n_c = _compass_lanes(best_sy, dty, sy_step, ty_range / 2.0, n_dirs, 0, -1, sy_min, sy_max, ty_range,
-                             rs_start, cs_start, scratch, 1)
+        n_c = _compass_lanes(pb, sp, _Round(best_sy, dty, sy_step, ty_range / 2.0, n_dirs, 0, -1), scratch, 1)
         for k in range(1 + n_c):
             lane_nm[k] = best_nm
-        _first_passes(cs, rs, l1, 1 + n_c, band, end_lo, end_hi, swork, scratch)
-        sweeps += 1 + _ties_lockstep(cs, rs, l1, m, 1 + n_c, lane_sy, lane_ty, lane_nm, lane_res, sp, end_lo,
-                                     end_hi, swork, scratch)
+        _first_passes(pb, band, 1 + n_c, swork, scratch)
+        sweeps += 1 + _ties_lockstep(pb, sp, 1 + n_c, swork, scratch)
         for k in range(1 + n_c):
             computed += 1 + int(passes[k])
         e_k = 1 + int(passes[0])  # the scan start, as the sequential search takes it
@@ -471,16 +533,14 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
                     cand = 1.0 + (m - 1.0) * (q / (coarse_points - 1)) ** 2
                     # a pure arg-min: a candidate that provably cannot beat the best so far is cut short
                     # (exact: the scan picks what full passes would pick)
-                    c = _one_pass(cs, rs, l1, tsy, t_y, cand, band, end_lo, end_hi, best_cc, work, one_sy,
-                                  one_ty).cost
+                    c = _one_pass(pb, band, tsy, t_y, cand, best_cc, work, scratch).cost
                     evals += 1
                     if c < best_cc:
                         best_cc = c
                         tnm = cand
                 computed += coarse_points
                 sweeps += coarse_points
-            e_k = _eval_tied(cs, rs, l1, m, cs_start, rs_start, tsy, tnm, dty, sp, end_lo, end_hi, work, one_sy,
-                             one_ty, res)
+            e_k = _eval_tied(pb, sp, tsy, tnm, dty, work, scratch, res)
             evals += e_k
             computed += e_k
             sweeps += e_k
@@ -511,16 +571,14 @@ def heuristic_search(cs, rs, l1, m, cs_start, rs_start, sy0, nm0, dty0, coarse_p
             pre = 0
             spent += n_lanes
         else:
-            n_lanes = _compass_lanes(sy, dty, ssy, sty, n_dirs, last_dir, back, sy_min, sy_max, ty_range, rs_start,
-                                     cs_start, scratch, 0)
+            n_lanes = _compass_lanes(pb, sp, _Round(sy, dty, ssy, sty, n_dirs, last_dir, back), scratch, 0)
             if n_lanes > 0:
                 for q in range(n_lanes):
                     lane_nm[q] = nm
-                _first_passes(cs, rs, l1, n_lanes, band, end_lo, end_hi, swork, scratch)
+                _first_passes(pb, band, n_lanes, swork, scratch)
                 spent += n_lanes
                 computed += n_lanes
-                sweeps += 1 + _ties_lockstep(cs, rs, l1, m, n_lanes, lane_sy, lane_ty, lane_nm, lane_res, sp,
-                                             end_lo, end_hi, swork, scratch)
+                sweeps += 1 + _ties_lockstep(pb, sp, n_lanes, swork, scratch)
                 for q in range(n_lanes):
                     computed += int(passes[q])
         for q in range(n_lanes):

@@ -62,6 +62,7 @@ estimate. NumPy and numba only. The design measurements are in ``docs/notes/trac
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -80,6 +81,135 @@ _DROP = 1e-5
 _MIX_MIN = 0.04
 
 
+class Belief(NamedTuple):
+    """The posterior (the state one update changes)."""
+
+    #: (S, R, P) weight of each (amplitude, rate, progress) cell
+    bel: np.ndarray
+    #: (S, R) int64: each row's occupied progress cells lo..hi (empty: lo > hi); every other cell is 0
+    lo: np.ndarray
+    hi: np.ndarray
+    #: (1,) the reservoir's weight (the swing has not started)
+    res: np.ndarray
+
+
+class Model(NamedTuple):
+    """The grid and the measurement model (constant over a tracker's life)."""
+
+    #: (S, R) prior weight of a hypothesis entering from the reservoir
+    entry: np.ndarray
+    #: (R,) progress per second of each rate row
+    rates: np.ndarray
+    #: (P,) the reference thigh's rise above its start at each progress cell, deg
+    h_rel: np.ndarray
+    #: (P,) the model error's variance at each progress cell, deg^2
+    var_model: np.ndarray
+    #: (S,) the amplitude of each amplitude row
+    amps: np.ndarray
+    #: progress per cell (share of the swing)
+    step: float
+    #: the uniform likelihood mixed into every cell (an outlier sample cannot empty the grid)
+    outlier: float
+    #: the reported quantile of progress (0: the mean)
+    quantile: float
+
+
+class Scratch(NamedTuple):
+    """Work arrays of one update, and its output."""
+
+    #: (P,) the prediction's moved row
+    tmp: np.ndarray
+    #: (R,) int64: the rate random walk's new row ranges
+    nlo: np.ndarray
+    nhi: np.ndarray
+    #: (P,) the progress marginal given the swing started
+    marg: np.ndarray
+    #: (P,) likelihood, 1 / variance and 1 / sd per progress cell
+    likc: np.ndarray
+    ivar: np.ndarray
+    isd: np.ndarray
+    #: (2,) the output: (progress quantile or mean, in cells; probability the swing has started)
+    out: np.ndarray
+
+
+class Sample(NamedTuple):
+    """What one update brings (:func:`_update`)."""
+
+    #: seconds since the last update (0: no prediction)
+    dt: float
+    #: the reservoir's share that starts the swing over dt
+    share: float
+    #: the progress random walk's share to each neighbouring cell
+    q_p: float
+    #: the rate random walk's share to each neighbouring row (0: not applied this update)
+    mix: float
+    #: the thigh sample minus the start level v0, deg
+    v_rel: float
+    #: the sample noise's variance, deg^2
+    var_noise: float
+    #: how many samples count as one independent measurement of the model error (>= 1)
+    model_scale: float
+
+
+# The Python-to-numba boundary: an update is ONE call of :func:`_step` on two arenas, a float64 one and an int64
+# one (a call costs ~0.1 us per array argument and a NamedTuple crossing it microseconds; the bundles above are
+# carved out of the arenas inside compiled code, for free). :func:`_carve` is the arenas' one layout, used by
+# both sides (its Python run gives the tracker its views): each array starts on a multiple of _ALIGN slots.
+#: the float arena's head: Model.step, Model.outlier, Model.quantile
+_F_STEP, _F_OUTLIER, _F_QUANTILE = 0, 1, 2
+#: the int arena's head: the grid's shape (amplitudes S, rates R, progress cells P)
+_I_NS, _I_NR, _I_NP = 0, 1, 2
+_ALIGN = 8
+
+
+@nb.njit(cache=True, nogil=True, inline="always")
+def _take(a, o, size):
+    """(the view a[o:o + size], the next array's offset)."""
+    return a[o:o + size], (o + size + _ALIGN - 1) // _ALIGN * _ALIGN
+
+
+def _arena_sizes(n_s: int, n_r: int, n_p: int) -> tuple[int, int]:
+    """(float slots, int slots) the arenas of an (S, R, P) grid need: :func:`_carve`'s layout (it returns where
+    its last array ends; the tracker checks the two agree)."""
+    def up(k):
+        return (k + _ALIGN - 1) // _ALIGN * _ALIGN
+
+    f = (_ALIGN + up(n_s * n_r * n_p) + up(1) + up(n_s * n_r) + up(n_r) + 2 * up(n_p) + up(n_s) + 5 * up(n_p)
+         + up(2))
+    i = _ALIGN + 2 * up(n_s * n_r) + 2 * up(n_r)
+    return f, i
+
+
+@nb.njit(cache=True, nogil=True, inline="always")
+def _carve(f, i):
+    """The (:class:`Belief`, :class:`Model`, :class:`Scratch`) views of the arenas ``f`` (float64) and ``i``
+    (int64), in the order they are laid out, and where the last array of each ends."""
+    n_s, n_r, n_p = i[_I_NS], i[_I_NR], i[_I_NP]
+    sr = n_s * n_r
+    o = _ALIGN
+    bel, o = _take(f, o, sr * n_p)
+    res, o = _take(f, o, 1)
+    entry, o = _take(f, o, sr)
+    rates, o = _take(f, o, n_r)
+    h_rel, o = _take(f, o, n_p)
+    var_model, o = _take(f, o, n_p)
+    amps, o = _take(f, o, n_s)
+    tmp, o = _take(f, o, n_p)
+    marg, o = _take(f, o, n_p)
+    likc, o = _take(f, o, n_p)
+    ivar, o = _take(f, o, n_p)
+    isd, o = _take(f, o, n_p)
+    out, o = _take(f, o, 2)
+    q = _ALIGN
+    lo, q = _take(i, q, sr)
+    hi, q = _take(i, q, sr)
+    nlo, q = _take(i, q, n_r)
+    nhi, q = _take(i, q, n_r)
+    return (Belief(bel.reshape(n_s, n_r, n_p), lo.reshape(n_s, n_r), hi.reshape(n_s, n_r), res),
+            Model(entry.reshape(n_s, n_r), rates, h_rel, var_model, amps, f[_F_STEP], f[_F_OUTLIER], f[_F_QUANTILE]),
+            Scratch(tmp, nlo, nhi, marg, likc, ivar, isd, out), o, q)
+
+
 @nb.njit(cache=True, nogil=True)
 def _span(lo, hi):
     """The progress cells any of the rows ``lo[i]..hi[i]`` (1-D, empty: lo > hi) occupies: (first, last),
@@ -94,9 +224,10 @@ def _span(lo, hi):
 
 
 @nb.njit(cache=True, nogil=True)
-def _leak(bel, lo, hi, res, entry, share):
-    """Move ``share`` of the reservoir (the swing has not started, mass ``res[0]``) into cell 0 of every row
-    with the prior weights ``entry`` (S, R); rows' occupied ranges ``lo``/``hi`` (S, R) now start at 0."""
+def _leak(b, entry, share):
+    """Move ``share`` of the reservoir of the :class:`Belief` ``b`` into cell 0 of every row with the prior
+    weights ``entry`` (S, R); the rows' occupied ranges now start at 0."""
+    bel, lo, hi, res = b
     moved = res[0] * share
     if not moved > 0.0:
         return
@@ -110,10 +241,14 @@ def _leak(bel, lo, hi, res, entry, share):
 
 
 @nb.njit(cache=True, nogil=True)
-def _predict(bel, lo, hi, tmp, nlo, nhi, rates, dt, step, q_p, mix):
-    """Constant-rate prediction of the (S, R, P) belief over dt seconds, in place, visiting only each row's
-    occupied range ``lo[s, r]..hi[s, r]`` (empty: lo > hi; every cell outside it is 0). ``tmp``: (P,)
-    scratch; ``nlo``/``nhi``: (R,) scratch."""
+def _predict(b, mo, sc, dt, q_p, mix):
+    """Constant-rate prediction of the :class:`Belief` ``b`` over dt seconds, in place, visiting only each row's
+    occupied range ``lo[s, r]..hi[s, r]`` (empty: lo > hi; every cell outside it is 0); ``q_p``, ``mix``: the
+    progress and rate random walks' shares (:class:`Sample`). ``mo``: :class:`Model`; ``sc``: :class:`Scratch`
+    (``tmp``, ``nlo``, ``nhi``)."""
+    bel, lo, hi, _res = b
+    rates, step = mo.rates, mo.step
+    tmp, nlo, nhi = sc.tmp, sc.nlo, sc.nhi
     n_s, n_r, n_p = bel.shape
     last = n_p - 1
     for si in range(n_s):
@@ -195,12 +330,15 @@ def _predict(bel, lo, hi, tmp, nlo, nhi, rates, dt, step, q_p, mix):
 
 
 @nb.njit(cache=True, nogil=True)
-def _measure(bel, lo, hi, res, h_rel, var_model, amps, v_rel, var_noise, outlier, out, marg, quantile,
-             model_scale, likc, ivar, isd):
-    """Multiply the belief and the reservoir by the likelihood of a sample ``v_rel = v - v0`` and normalise,
-    over the occupied ranges (which shrink to the cells kept); ``likc``, ``ivar``, ``isd``: (P,) scratch. ``out`` gets (the ``quantile`` quantile of the
-    progress cell given the swing started, or its mean when ``quantile`` is 0; the probability it started);
-    returns False when the belief is empty."""
+def _measure(b, mo, sc, v_rel, var_noise, model_scale):
+    """Multiply the :class:`Belief` ``b`` (cells and reservoir) by the likelihood of a sample ``v_rel = v - v0``
+    and normalise, over the occupied ranges (which shrink to the cells kept); ``var_noise``, ``model_scale`` as
+    :class:`Sample`'s. ``sc.out`` (:class:`Scratch`) gets (the ``mo.quantile`` quantile of the progress cell
+    given the swing started, or its mean when it is 0; the probability it started); returns False when the
+    belief is empty."""
+    bel, lo, hi, res = b
+    h_rel, var_model, amps, outlier, quantile = mo.h_rel, mo.var_model, mo.amps, mo.outlier, mo.quantile
+    out, marg, likc, ivar, isd = sc.out, sc.marg, sc.likc, sc.ivar, sc.isd
     n_s, n_r, n_p = bel.shape
     var0 = var_noise + model_scale * var_model[0]
     z0 = v_rel * v_rel / var0
@@ -274,16 +412,23 @@ def _measure(bel, lo, hi, res, h_rel, var_model, amps, v_rel, var_noise, outlier
 
 
 @nb.njit(cache=True, nogil=True)
-def _step(bel, lo, hi, res, tmp, nlo, nhi, entry, rates, h_rel, var_model, amps, dt, step, share, q_p, mix,
-          v_rel, var_noise, outlier, out, marg, quantile, model_scale, likc, ivar, isd):
-    """One update in one compiled call (``likc``, ``ivar``, ``isd``: (P,) scratch): what leaves the reservoir over dt (``share`` of it) enters half
-    before the constant-rate prediction and half after it, then the sample's likelihood (:func:`_measure`)."""
-    if dt > 0.0:
-        _leak(bel, lo, hi, res, entry, 0.5 * share)
-        _predict(bel, lo, hi, tmp, nlo, nhi, rates, dt, step, q_p, mix)
-        _leak(bel, lo, hi, res, entry, 0.5 * share / (1.0 - 0.5 * share))
-    return _measure(bel, lo, hi, res, h_rel, var_model, amps, v_rel, var_noise, outlier, out, marg, quantile,
-                    model_scale, likc, ivar, isd)
+def _update(b, mo, sc, x):
+    """One update of the :class:`Belief` ``b`` with the :class:`Sample` ``x``: what leaves the reservoir over dt
+    (``x.share`` of it) enters half before the constant-rate prediction and half after it, then the sample's
+    likelihood (:func:`_measure`, its result)."""
+    if x.dt > 0.0:
+        _leak(b, mo.entry, 0.5 * x.share)
+        _predict(b, mo, sc, x.dt, x.q_p, x.mix)
+        _leak(b, mo.entry, 0.5 * x.share / (1.0 - 0.5 * x.share))
+    return _measure(b, mo, sc, x.v_rel, x.var_noise, x.model_scale)
+
+
+@nb.njit(cache=True, nogil=True)
+def _step(f, i, dt, share, q_p, mix, v_rel, var_noise, model_scale):
+    """One update in one compiled call on the arenas ``f``, ``i`` (:func:`_carve`); the scalars are
+    :class:`Sample`'s fields."""
+    b, mo, sc, _, _ = _carve(f, i)
+    return _update(b, mo, sc, Sample(dt, share, q_p, mix, v_rel, var_noise, model_scale))
 
 
 def _interp_ref(ref: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -350,24 +495,27 @@ class ProgressTracker(GatedMethod):
         ap = ap / ap.sum()
         floor = float(c.tracker.amplitude_prior_floor)
         self._amp_prior = (1.0 - floor) * ap + floor / n_s
-        self._bel = np.zeros((n_s, n_r, n_p))
-        #: each (amplitude, rate) row's occupied progress cells lo..hi (empty: lo > hi); every other cell is 0
-        self._lo = np.full((n_s, n_r), n_p, dtype=np.int64)
-        self._hi = np.full((n_s, n_r), -1, dtype=np.int64)
-        self._nlo = np.zeros(n_r, dtype=np.int64)
-        self._nhi = np.zeros(n_r, dtype=np.int64)
-        self._tmp = np.zeros(n_p)
-        self._likc, self._ivar, self._isd = np.zeros(n_p), np.zeros(n_p), np.zeros(n_p)
         self._q_p_per_s = (float(c.tracker.progress_diffusion_per_sqrt_s) / step) ** 2 / 2.0
         self._mix_per_s = (float(c.tracker.rate_diffusion_per_sqrt_s) / self._log_step) ** 2 / 2.0
         self._mix_acc = 0.0
-        self._outlier = float(c.tracker.outlier_share)
         self._model_corr_s = float(c.tracker.model_corr_s)
-        self._res = np.zeros(1)
-        self._out = np.zeros(2)
-        self._marg = np.zeros(n_p)
-        self._quantile = float(c.tracker.quantile)
-        self._entry = np.ascontiguousarray(np.outer(self._amp_prior, self._rate_prior))
+        # the kernel's arenas (:func:`_carve`), allocated once; the tracker keeps views of every array in them
+        f_size, i_size = _arena_sizes(n_s, n_r, n_p)
+        self._f = np.zeros(f_size)
+        self._i = np.zeros(i_size, dtype=np.int64)
+        self._i[[_I_NS, _I_NR, _I_NP]] = n_s, n_r, n_p
+        self._f[[_F_STEP, _F_OUTLIER, _F_QUANTILE]] = step, float(c.tracker.outlier_share), float(c.tracker.quantile)
+        b, mo, sc, f_end, i_end = _carve.py_func(self._f, self._i)
+        if (f_end, i_end) != (f_size, i_size):
+            raise AssertionError(f"tracker arenas: _carve lays out {(f_end, i_end)} slots, "
+                                 f"_arena_sizes {(f_size, i_size)}")
+        mo.entry[:] = np.outer(self._amp_prior, self._rate_prior)
+        mo.rates[:], mo.h_rel[:], mo.var_model[:], mo.amps[:] = self._rates, self._h_rel, self._var_model, self._amps
+        self._bel, self._lo, self._hi, self._res = b
+        self._entry, self._rates, self._h_rel, self._var_model, self._amps = mo[:5]
+        self._out = sc.out
+        self._lo[:] = n_p
+        self._hi[:] = -1
         self._hazard = float(c.tracker.onset_hazard_per_s)
         self._onset_prob = float(c.tracker.onset_probability)
         self._v0_shift = float(c.tracker.start_level_shift_sigma)
@@ -422,11 +570,8 @@ class ProgressTracker(GatedMethod):
         mix = 0.0
         if self._mix_acc >= _MIX_MIN:
             mix, self._mix_acc = min(self._mix_acc, 0.25), 0.0
-        return _step(self._bel, self._lo, self._hi, self._res, self._tmp, self._nlo, self._nhi, self._entry,
-                     self._rates, self._h_rel, self._var_model, self._amps, dt, self._step, share,
-                     min(self._q_p_per_s * dt, 0.25), mix, v - self._v0, var_noise,
-                     self._outlier, self._out, self._marg, self._quantile, scale, self._likc, self._ivar,
-                     self._isd)
+        return _step(self._f, self._i, dt, share, min(self._q_p_per_s * dt, 0.25), mix, v - self._v0, var_noise,
+                     scale)
 
     def _pre_onset(self, t: float, v: float, prev_t: float) -> Estimate:
         code = self._onset.step(t, v)
