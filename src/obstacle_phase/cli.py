@@ -16,9 +16,24 @@ Errors a user can cause (:mod:`obstacle_phase.errors`: ``RecordingError``, ``Con
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import os
+import re
+import subprocess
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
+
+from obstacle_phase import __version__
+from obstacle_phase.datasets import registry as reg
+from obstacle_phase.errors import DataError, UserFacingError
+from obstacle_phase.outputs import check_outputs
+from obstacle_phase.paths import EXTERNAL_ENV
+
+# The modules above are the standard library's and the package's light ones (no NumPy); every other import
+# stays in the command that needs it, so that ``obstacle-phase --help`` does not load NumPy, numba, pandas,
+# torch or onnxruntime (the module docstring).
 
 
 @dataclass(frozen=True)
@@ -57,21 +72,15 @@ def _import_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _import_run(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from obstacle_phase.io.config import load_import_config
     from obstacle_phase.io.importer import TrialInfo, import_trial
 
     config = load_import_config(args.import_config)
     if args.imu_rate_hz is not None:
-        import dataclasses
-
         config = dataclasses.replace(config, imu_rate_hz=args.imu_rate_hz)
     info = TrialInfo(subject=args.subject, trial=args.trial, obstacle_height_mm=args.obstacle_height_mm,
                      obstacle_length_mm=args.obstacle_length_mm, obstacle_distance_mm=args.obstacle_distance_mm,
                      lead_limb=args.lead_limb, imu_clock_offset_s=args.imu_clock_offset_s)
-    from obstacle_phase.outputs import check_outputs
-
     subjects = args.subjects or str(Path(args.out_dir) / "subjects.csv")
     check_outputs("import", [("output", Path(args.out_dir) / args.subject / f"{args.trial}.mcap")],
                   [("--mocap", args.mocap), ("--imu", args.imu), ("--subjects", subjects),
@@ -130,9 +139,6 @@ def _datasets_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _datasets_run(args: argparse.Namespace) -> int:
-    from obstacle_phase.datasets import registry as reg
-    from obstacle_phase.errors import DataError
-
     if args.action == "list":
         if args.name is not None or args.mirror is not None or args.url is not None:
             raise DataError("datasets list: arguments: expected none besides --dir")
@@ -173,12 +179,6 @@ def readme_with_rulegraph(readme: str, mermaid: str) -> str:
 
 def workflow_rulegraph_mermaid(repo_root) -> str:
     """``snakemake --rulegraph mermaid-js`` of the workflow with the default config."""
-    import os
-    import re
-    import subprocess
-
-    from obstacle_phase.paths import EXTERNAL_ENV
-
     # the graph of a fresh clone: the rules gated on data/external/ stay out whatever this tree holds
     out = subprocess.run(["snakemake", "--rulegraph", "mermaid-js"], cwd=repo_root, check=True,
                          capture_output=True, text=True, env=dict(os.environ, **{EXTERNAL_ENV: "off"})).stdout
@@ -192,8 +192,6 @@ def workflow_rulegraph_mermaid(repo_root) -> str:
 
 
 def _rulegraph_run(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     root = Path.cwd()  # the workflow folder (main() has changed into --root)
     readme_path = root / "README.md"
     if not (root / "Snakefile").is_file() or not readme_path.is_file():
@@ -217,11 +215,7 @@ def _export_onnx_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _export_onnx_run(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from obstacle_phase.model.onnx import export_onnx
-    from obstacle_phase.outputs import check_outputs
-
     model = Path(args.model)
     if not model.exists():
         raise FileNotFoundError(f"{model}: not found")
@@ -266,8 +260,6 @@ def _controller_config(args: argparse.Namespace, leg_length_mm: float):
 
 
 def _load_model(path_text: str):
-    from pathlib import Path
-
     from obstacle_phase.model.onnx import load_predictor
 
     path = Path(path_text)
@@ -288,12 +280,8 @@ def _replay_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _replay_run(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from obstacle_phase.control.replay import replay_recording
     from obstacle_phase.io.mcap_format import summarize_recording
-    from obstacle_phase.outputs import check_outputs
-
     rec = Path(args.recording)
     if not rec.exists():
         raise FileNotFoundError(f"{rec}: not found")
@@ -329,8 +317,6 @@ def _osl_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _osl_run(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from obstacle_phase.control.osl import (
         RecordingSource,
         check_actuator_arguments,
@@ -340,8 +326,6 @@ def _osl_run(args: argparse.Namespace) -> int:
 
     check_actuator_arguments(rate_hz=args.rate_hz, gear_ratio=args.gear_ratio, knee_zero_rad=args.knee_zero_rad,
                              max_s=args.max_s)
-    from obstacle_phase.outputs import check_outputs
-
     rec = Path(args.recording)
     if not rec.exists():
         raise FileNotFoundError(f"{rec}: not found")
@@ -384,8 +368,6 @@ ROOT_HELP = ("the workflow folder (a checkout or copy of the workflow): every re
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from obstacle_phase import __version__
-
     parser = argparse.ArgumentParser(
         prog="obstacle-phase", description="Obstacle-crossing gait phase and trajectory tools.",
         epilog="Paths: the commands read and write below the working directory (data/raw, data/external, "
@@ -403,11 +385,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status (0 ok, 1 a reported error, 2 bad usage).
 
     With ``--root DIR`` the command runs in ``DIR`` (and the working directory is restored afterwards)."""
-    import os
-
     args = build_parser().parse_args(argv)
-    from obstacle_phase.errors import UserFacingError
-
     cwd = os.getcwd()
     try:
         if args.root is not None:

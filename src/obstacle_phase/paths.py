@@ -6,8 +6,13 @@ their paths from here, so a rule and its script cannot disagree.
 
 from __future__ import annotations
 
+import os
 import string
 from pathlib import Path
+
+# the dataset registry (standard library only) verifies what external_files lists; its EXTERNAL_ENV is named
+# here too (``paths.EXTERNAL_ENV``) for the rules and scripts that read their paths from this module
+from obstacle_phase.datasets.registry import EXTERNAL_ENV, keep_verified
 
 #: the repository root of this source tree (the folder holding ``Snakefile``, ``conf/`` and ``src/``)
 REPO_ROOT = Path(__file__).resolve().parents[2]
@@ -124,22 +129,13 @@ REAL_IMU_TRIALS = f"{RESULTS}/real/real_imu_trials.csv"
 REAL_IMU_TABLE = f"{TABLES}/real_imu_phase.csv"
 
 
-#: set to "off" to plan the workflow as on a fresh clone, whatever data/external/ holds (the README's rule graph)
-EXTERNAL_ENV = "OBSTACLE_PHASE_EXTERNAL"
-
-
 def external_files(root: str, pattern: str) -> list[str]:
     """The files matching ``pattern`` under the external dataset folder ``root`` that the dataset registry pins
     and verifies (:func:`obstacle_phase.datasets.registry.keep_verified`: any other file is left out, a dataset
     that does not verify is a DataError), sorted; none on a fresh clone or when the environment variable
     :data:`EXTERNAL_ENV` is ``off``."""
-    import os
-    from pathlib import Path
-
     if os.environ.get(EXTERNAL_ENV, "").lower() == "off":
         return []
-    from obstacle_phase.datasets.registry import keep_verified
-
     return keep_verified(sorted(str(p) for p in Path(root).glob(pattern)), EXTERNAL)
 
 

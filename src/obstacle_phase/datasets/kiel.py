@@ -21,12 +21,25 @@ from __future__ import annotations
 import csv
 import logging
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from obstacle_phase.errors import DataError
+from obstacle_phase.io.bids import (
+    BidsUnitWarning,
+    position_factor_mm,
+    read_bids_mocap,
+    read_bids_motion,
+    sidecar_paths,
+)
+from obstacle_phase.io.importer import TrialInfo, build_recording
+from obstacle_phase.io.mcap_format import read_recording, write_recording
+from obstacle_phase.io.raw_index import MANIFEST_COLUMNS
+from obstacle_phase.kinematics import leg_angles_deg
+from obstacle_phase.segmentation import SEGMENT_COLUMNS, detect_cycle
 
 log = logging.getLogger(__name__)
 
@@ -42,8 +55,6 @@ TRIALS = {"obstacleHigh": "motion_systemvalidation/sub-pp003/motion/sub-pp003_ta
 
 def omc_files(root: str | os.PathLike, trial: str = "obstacleHigh") -> dict[str, Path]:
     """The three files of one OMC recording: ``motion`` (.tsv), ``channels`` (.tsv), ``sidecar`` (.json)."""
-    from obstacle_phase.io.bids import sidecar_paths
-
     motion = Path(root) / TRIALS[trial]
     channels, sidecar = sidecar_paths(motion)
     return {"motion": motion, "channels": channels, "sidecar": sidecar}
@@ -95,18 +106,9 @@ def import_kiel(motion_tsv: str | os.PathLike, recording_out: str | os.PathLike,
     stage. The manifest names the recording ``<subject>/<trial>.mcap`` relative to its own folder (where the
     workflow keeps it; ``kinematics.resolve_recording_path``), so a job may write both to temporary names
     first. Returns ``recording_out``."""
-    import warnings
-
-    from obstacle_phase.io.bids import BidsUnitWarning, position_factor_mm, read_bids_motion
-    from obstacle_phase.io.importer import TrialInfo, build_recording
-    from obstacle_phase.io.mcap_format import read_recording, write_recording
-    from obstacle_phase.io.raw_index import MANIFEST_COLUMNS
-
     files = {"motion": Path(motion_tsv)}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", BidsUnitWarning)
-        from obstacle_phase.io.bids import read_bids_mocap
-
         bm = read_bids_mocap(files["motion"], config)
         motion = read_bids_motion(files["motion"])
         factor = position_factor_mm(motion)
@@ -150,8 +152,6 @@ def segment_kiel(angles_path: str | os.PathLike, trials_path: str | os.PathLike,
     """The crossing cycle of each converted trial (``segmentation.detect_cycle``, METHOD section 3), as rows
     of :data:`~obstacle_phase.segmentation.SEGMENT_COLUMNS` with ``split`` = ``real`` (a validation recording,
     in no train/test split); written to ``segments_out`` (parquet)."""
-    from obstacle_phase.segmentation import SEGMENT_COLUMNS, detect_cycle
-
     angles = pd.read_parquet(angles_path)
     trials = pd.read_csv(trials_path, dtype={"subject": str, "trial": str, "trial_id": str})
     rows = []
@@ -225,11 +225,6 @@ def crossing_kinematics(motion_tsv: str | os.PathLike, config=None,
     ``top_mm`` (mean obstacle-marker height) and ``length_mm`` (assumed, :data:`ASSUMED_OBSTACLE_LENGTH_MM`).
     Marker gaps stay NaN. Heights are those of the markers (the toe marker sits on the shoe, not at its sole).
     """
-    import warnings
-
-    from obstacle_phase.io.bids import BidsUnitWarning, position_factor_mm, read_bids_mocap, read_bids_motion
-    from obstacle_phase.kinematics import leg_angles_deg
-
     path = Path(motion_tsv)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", BidsUnitWarning)

@@ -37,7 +37,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from obstacle_phase.errors import DataError
-from obstacle_phase.paths import EXTERNAL_ENV  # ``off``: plan as a fresh clone; ``unverified``: see above
+
+#: the environment variable that sets how external datasets are used: ``off`` plans the workflow as on a fresh
+#: clone, whatever data/external/ holds (the README's rule graph); ``unverified``: see above
+EXTERNAL_ENV = "OBSTACLE_PHASE_EXTERNAL"
 
 NO_LICENCE = "no licence stated"
 
