@@ -304,3 +304,135 @@ def test_the_crossing_runs_the_tracker_by_default_and_the_paper_estimator_when_a
     bogus = build_parser().parse_args(["replay", "rec.mcap", "--out", "o.mcap", "--phase-method", "bogus"])
     with pytest.raises(ConfigError, match=r"phase\.method: expected one of 'paper', 'tracker', got 'bogus'"):
         _controller_config(bogus, 880.0)
+
+
+class _Recorded:
+    """A crossing estimator that records every estimate it returns; ``onset_from`` hides the onset (and the
+    match) of each estimate below that progress, as an estimator that confirms its onset late would report."""
+
+    def __init__(self, inner, log, onset_from=0.0):
+        self._inner, self._log, self._onset_from = inner, log, onset_from
+
+    def update(self, t_s, thigh_deg):
+        e = self._inner.update(t_s, thigh_deg)
+        if e.onset and e.progress < self._onset_from:
+            e = e._replace(onset=False, progress=0.0, match_end=-1, params=(0.0, 1.0, 0.0), cost=0.0)
+        self._log.append(e)
+        return e
+
+    def __getattr__(self, name):
+        return getattr(self._inner, name)
+
+
+def _recording_estimators(monkeypatch, onset_from=0.0):
+    """Every crossing estimator the controller builds is wrapped in :class:`_Recorded`; returns the list of
+    (per crossing) estimate logs."""
+    import obstacle_phase.control.controller as ctl_mod
+
+    make, logs = ctl_mod._make_crossing_estimator, []
+
+    def wrapped(*a, **k):
+        logs.append([])
+        return _Recorded(make(*a, **k), logs[-1], onset_from)
+
+    monkeypatch.setattr(ctl_mod, "_make_crossing_estimator", wrapped)
+    return logs
+
+
+NO_MATCH = (-1, 0.0, (0.0, 1.0, 0.0))
+
+
+def match_of(c):
+    return c.match_end, c.match_cost_deg, c.match_params
+
+
+def test_a_crossing_entry_whose_estimate_has_no_onset_yet_reports_no_match_not_the_previous_crossings(walk, monkeypatch):
+    """An entry step (and the crossing's steps) before the crossing estimator has confirmed its onset report no
+    match: the new crossing's own state, never the previous crossing's match nor a reset's made-up one. The
+    paper's estimator (it reports real matches), its onset hidden below 30 % progress: each entry (at 11-15 %
+    on this walk) comes before the onset."""
+    from obstacle_phase.phase.config import PhaseConfig
+
+    w, _, ds = walk
+    logs = _recording_estimators(monkeypatch, onset_from=0.3)
+    cmds = run(CrossingController(OraclePredictor(ds), ControllerConfig(phase=PhaseConfig(method="paper"))), w)
+    ent = entries(cmds)
+    assert len(ent) == N_TRIALS and len(logs) == 1 + N_TRIALS  # (the first one: the kernels' compile at init)
+    for e in ent:
+        assert e.state == "crossing" and e.progress == 0.0
+        assert match_of(e) == NO_MATCH, e
+    crossing = [c for c in cmds if c.state == "crossing"]
+    before_onset = [c for c in crossing if c.progress == 0.0]
+    matched = [c for c in crossing if c.progress > 0.0]
+    assert len(before_onset) > N_TRIALS and len(matched) > 10 * N_TRIALS
+    assert all(match_of(c) == NO_MATCH for c in before_onset)
+    # a confirmed onset reports the estimator's match (a real one: the previous crossing's would show above)
+    assert all(c.match_end >= 0 and c.match_cost_deg > 0.0 for c in matched)
+    # outside the crossings no match either
+    assert all(match_of(c) == NO_MATCH for c in cmds if c.state != "crossing" and not c.entered)
+
+
+def test_every_crossing_command_reports_the_estimators_own_match(walk, monkeypatch):
+    """Command.match_end / match_cost_deg / match_params are the crossing estimator's own (end index, cost,
+    (t_y, s_y, s_x)) of that step, in that order, on every crossing step (the paper's estimator)."""
+    from obstacle_phase.phase.config import PhaseConfig
+
+    w, _, ds = walk
+    logs = _recording_estimators(monkeypatch)
+    ctl = CrossingController(OraclePredictor(ds), ControllerConfig(phase=PhaseConfig(method="paper")))
+    logs.clear()
+    checked = 0
+    for t, v, h in zip(w["t_s"], w["thigh_deg"], w["ankle_height_mm"], strict=True):
+        n = sum(len(g) for g in logs)
+        c = ctl.step(t, v, h)
+        if c.state != "crossing" or sum(len(g) for g in logs) == n:
+            continue
+        e = logs[-1][-1]  # this step's estimate (on an entry: the last of the replay)
+        assert e.onset and e.valid
+        assert c.match_end == e.match_end and c.match_cost_deg == e.cost
+        assert c.match_params == tuple(float(x) for x in e.params), (c.match_params, e.params)
+        checked += 1
+    assert len(logs) == N_TRIALS and checked > 20 * N_TRIALS
+    # the three differ on most steps (else a swapped order would pass)
+    params = np.array([e.params for g in logs for e in g if e.onset])
+    for i, j in ((0, 1), (0, 2), (1, 2)):
+        assert np.mean(params[:, i] != params[:, j]) > 0.5
+
+
+class AnkleRecording(OraclePredictor):
+    def __init__(self, ds):
+        super().__init__(ds)
+        self.ankles = []
+
+    def predict(self, ankle_height_mm, *args, **kwargs):
+        self.ankles.append(np.array(ankle_height_mm, float))
+        return super().predict(ankle_height_mm, *args, **kwargs)
+
+
+def test_a_flag_after_the_sound_ankle_landed_arms_with_that_lift_within_armed_timeout_s_of_its_landing(walk):
+    """trigger=flag: a flag given on the ground after the sound ankle's crossing lift landed (the sound leg has
+    crossed, the prosthetic swing is yet to come) arms the crossing with that lift as the predictor's ankle
+    window when the landing is at most armed_timeout_s old, measured from the lift's END (the landing), not its
+    start: here the flag comes 0.06-0.15 s after the landing and 0.8-0.95 s after the lift-off. A timeout shorter
+    than the time since the landing arms nothing."""
+    w, truths, ds = walk
+    flags = np.zeros(len(w["t_s"]), bool)
+    for tr in truths:  # just after the recorded landing of the lead ankle, before the trailing swing's onset
+        flags[int(np.searchsorted(w["t_s"], tr["ankle_end_t_s"] + 0.02))] = True
+    pred = AnkleRecording(ds)
+    cmds = run(CrossingController(pred, ControllerConfig(trigger="flag", armed_timeout_s=0.5)), w, flags)
+    ent = entries(cmds)
+    assert len(ent) == N_TRIALS and all(e.trigger == "flag" for e in ent)
+    for e, tr in zip(ent, truths, strict=True):
+        assert tr["onset_t_s"] <= e.t_s <= confirmed_t_s(w, tr) + 1.0 / 150.0
+    assert not any(c.state == "fault" for c in cmds)
+    # each crossing's ankle window was its own lead lift (peak within 2 % of the recorded one; a level step's lift
+    # is a few cm)
+    for a, tr in zip(pred.ankles, truths, strict=True):
+        t = w["t_s"]
+        peak = w["ankle_height_mm"][(t >= tr["ankle_start_t_s"]) & (t <= tr["ankle_end_t_s"])].max()
+        assert abs(a.max() - peak) <= 0.02 * peak, (a.max(), peak)
+    # the same flags with a timeout shorter than the time since the landing: no crossing is armed
+    short = run(CrossingController(OraclePredictor(ds), ControllerConfig(trigger="flag", armed_timeout_s=0.05)),
+                w, flags)
+    assert not entries(short) and not any(c.armed for c in short)

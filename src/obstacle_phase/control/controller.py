@@ -113,7 +113,8 @@ class Command(NamedTuple):
     crossing_index: int = -1
     #: swings (level and crossing) started since reset
     swing_count: int = 0
-    #: the crossing estimator's match details (end index, normalised cost deg, (t_y deg, s_y, s_x))
+    #: the crossing estimator's match details of this step (end index, normalised cost deg, (t_y deg, s_y, s_x));
+    #: no match, (-1, 0.0, (0.0, 1.0, 0.0)), outside a crossing and before its estimator confirmed the onset
     match_end: int = -1
     match_cost_deg: float = 0.0
     match_params: tuple = (0.0, 1.0, 0.0)
@@ -252,7 +253,7 @@ class CrossingController:
         self._progress = 0.0
         self._crossing_index = -1
         self._swing_count = 0
-        self._match = (-1, 0.0, (0.0, 1.0, 0.0))
+        self._match = _NO_MATCH  # read only in a crossing, whose every step sets it
         #: the last crossing's predicted (thigh_deg, knee_deg), set at its entry
         self.prediction = None
         self._armed_was = ""
@@ -609,9 +610,11 @@ class CrossingController:
             self._set_point = float(e.knee_command_deg)
             q = e.params
             self._match = (int(e.match_end), float(e.cost), (float(q[0]), float(q[1]), float(q[2])))
-        else:  # the estimator has not confirmed the onset yet: hold the prediction's start
+        else:  # the estimator has not confirmed the onset yet: hold the prediction's start; no match yet (not the
+            # previous crossing's, nor the one before a false onset)
             progress = self._progress = 0.0
             self._set_point = self._knee_ref0
+            self._match = _NO_MATCH
         cmd = self._command(t, True, entered=entered, entry_us=entry_us)
         if progress >= c.end_progress or t - self._swing_t0 > c.max_crossing_swing_s:
             self._end_crossing()
