@@ -10,10 +10,11 @@ How the labels are made (nothing here reads a thigh sensor, the signal the contr
    labelled: ``Level_Walk``, ``Height<h>_Depth<d>`` or ``NA``), ``Start_Packet``/``End_Packet`` (Dot packets,
    60 Hz) and ``Max_Height_m``, the Dot foot sensor's own peak foot height in that window.
 2. A window is a **crossing** of that foot when its ``Ground_Truth`` is an obstacle and the Dot foot rose at
-   least ``CROSSING_MIN_M`` (0.2 m; the Dot's level windows peak at 0.06-0.10 m, its crossing windows at
-   0.30-0.52 m: the obstacle label also covers the level stride just before or after a crossing, which stays
-   below 0.15 m). A window is **level** when its ``Ground_Truth`` is ``Level_Walk`` and it rose less than
-   ``LEVEL_MAX_M`` (0.15 m). Everything else (``NA``, obstacle windows in between) is left out.
+   least ``CROSSING_MIN_M`` (0.2 m). Over the six tests the Dot's level windows peak at 0.07-0.11 m (1st-99th
+   percentile; 2 of 348 above 0.15 m), the obstacle windows above 0.2 m at 0.24-1.5 m (median 0.47 m); the
+   obstacle label also covers the level stride just before or after a crossing, which stays below 0.15 m (one
+   obstacle window lies between). A window is **level** when its ``Ground_Truth`` is ``Level_Walk`` and it
+   rose less than ``LEVEL_MAX_M`` (0.15 m). Everything else (``NA``, obstacle windows in between) is left out.
 3. The Dot packets are put on the Awinda clock by one offset per test: ``t_s = packet / 60 + offset_s``.
    The offset is found from the Awinda FOOT sensors (the same feet, a different system): every Awinda foot
    swing whose strapdown height (:func:`obstacle_phase.realimu.foot.foot_height_mm`) peaks above 200 mm is a

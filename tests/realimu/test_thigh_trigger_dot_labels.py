@@ -9,7 +9,8 @@ Each leg in turn plays the prosthesis (``control.realdata.awinda_inputs``), the 
 whole recording, and:
 
 - a labelled **crossing** of that leg is entered when the controller enters a crossing between
-  ``BEFORE_S`` (0.6 s, about one crossing swing: BIOMECH's lead swing 0.5-0.65 s) before and ``AFTER_S``
+  ``BEFORE_S`` (0.6 s: longer than a crossing's thigh rise, 0.40-0.52 s on these laps in
+  docs/notes/control_measurements.md, shorter than any labelled stride, >= 0.93 s) before and ``AFTER_S``
   (0.3 s, the foot is coming down by then) after the window's centre, where the Dot foot is highest; an entry
   outside that span belongs to another stride's swing, or comes too late to help the crossing;
 - a labelled **level** stride of that leg is a false entry when the controller enters a crossing inside it.
