@@ -249,7 +249,9 @@ def _controller_arguments(p: argparse.ArgumentParser) -> None:
 def _controller_config(args: argparse.Namespace, leg_length_mm: float):
     from obstacle_phase.control import ControllerConfig
 
-    kw = {"leg_length_mm": float(args.leg_length_mm or leg_length_mm), "trigger": args.trigger}
+    # (a given 0 is the user's value, refused by the config; only a missing one is the recording's)
+    leg = args.leg_length_mm if args.leg_length_mm is not None else leg_length_mm
+    kw = {"leg_length_mm": float(leg), "trigger": args.trigger}
     if args.trigger_ankle_rise_mm is not None:
         kw["trigger_ankle_rise_mm"] = float(args.trigger_ankle_rise_mm)
     if args.phase_method is not None:

@@ -2,8 +2,8 @@
 
 ``check_outputs(command, outputs, inputs, folders)`` raises a one-line :class:`~obstacle_phase.errors.ConfigError`
 when a file to be written resolves (symbolic links and ``..`` followed, hard links compared by inode) to one of
-the command's inputs or to another of its outputs, or is an existing folder; and when a folder to be written
-into is an existing file. Standard library only.
+the command's inputs or to another of its outputs, or is an existing folder, or lies under an existing file; and
+when a folder to be written into is an existing file. Standard library only.
 """
 
 from __future__ import annotations
@@ -34,9 +34,17 @@ def check_outputs(command: str, outputs: Named, inputs: Named = (), folders: Nam
     """
     outs = [(label, Path(p)) for label, p in outputs if p is not None]
     ins = [(label, Path(p)) for label, p in inputs if p is not None]
+    for label, p in folders:
+        if p is not None and Path(p).exists() and not Path(p).is_dir():
+            raise ConfigError(f"{command} {label} {p}: is a file; expected a folder to write into")
     for label, p in outs:
         if p.is_dir():
             raise ConfigError(f"{command} {label} {p}: is a folder; expected a file path to write")
+        for up in p.parents:  # a file where the output's folder must be (the folder could never be made)
+            if up.exists():
+                if not up.is_dir():
+                    raise ConfigError(f"{command} {label} {p}: {up} is a file; expected a folder to write into")
+                break
         for in_label, q in ins:
             if _same(p, q):
                 raise ConfigError(f"{command} {label} {p}: is the input {in_label} ({q}); expected a path that "
@@ -45,6 +53,3 @@ def check_outputs(command: str, outputs: Named, inputs: Named = (), folders: Nam
         for label2, q in outs[i + 1:]:
             if _same(p, q):
                 raise ConfigError(f"{command} {label} and {label2}: both are {p}; expected two different files")
-    for label, p in folders:
-        if p is not None and Path(p).exists() and not Path(p).is_dir():
-            raise ConfigError(f"{command} {label} {p}: is a file; expected a folder to write into")

@@ -120,3 +120,36 @@ assert rc == 0 and "torch" not in sys.modules
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
     assert res.returncode == 0, res.stderr[-2000:]
     assert out.exists()
+
+
+def _cli(*args, cwd):
+    return subprocess.run([sys.executable, "-m", "obstacle_phase.cli", *map(str, args)], capture_output=True,
+                          text=True, check=False, timeout=300, cwd=cwd)
+
+
+def test_replay_to_an_output_under_a_file_is_a_one_line_error_before_anything_is_read(synthetic_recording, mean_model,
+                                                                                      tmp_path):
+    """`replay --out afile/o.mcap`, afile a file, used to end in a FileExistsError traceback."""
+    rec, _ = synthetic_recording
+    (tmp_path / "afile").write_text("x")
+    for opt in ("--out", "--figure"):
+        other = {"--out": tmp_path / "o.mcap", "--figure": tmp_path / "f.png"}
+        other[opt] = tmp_path / "afile" / "sub" / "x"
+        res = _cli("replay", rec, "--out", other["--out"], "--figure", other["--figure"], "--model", mean_model,
+                   cwd=tmp_path)
+        lines = res.stderr.strip().splitlines()
+        assert res.returncode == 1 and len(lines) == 1, res.stderr[-2000:]
+        assert lines[0].startswith(f"error: replay {opt} ") and "afile is a file; expected a folder" in lines[0]
+    assert (tmp_path / "afile").read_text() == "x" and sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
+
+
+def test_a_leg_length_of_0_on_the_command_line_is_refused_not_replaced_by_the_recordings(synthetic_recording,
+                                                                                        mean_model, tmp_path):
+    """`--leg-length-mm 0` used to be taken as "not given": the recording's leg length was used and the replay
+    exited 0."""
+    rec, _ = synthetic_recording
+    res = _cli("replay", rec, "--out", tmp_path / "o.mcap", "--figure", "none", "--model", mean_model,
+               "--leg-length-mm", "0", cwd=tmp_path)
+    assert res.returncode == 1 and res.stderr.strip() == ("error: control.leg_length_mm: expected a finite number > 0 "
+                                                         "and <= 3000, got 0.0"), res.stderr[-2000:]
+    assert not (tmp_path / "o.mcap").exists()

@@ -388,3 +388,68 @@ def test_one_bad_ankle_height_with_a_time_ahead_does_not_stop_later_crossings_be
     assert len(later) >= 2
     for tr in later:
         assert crossing_entered(entries_t, tr), tr
+
+
+# ------------------------------------------------------------------------------------- second red-team round
+def test_a_reset_mid_crossing_ramps_the_knee_from_where_it_was_never_a_jump(walk):
+    """reset() at the flexed knee of a crossing used to restart the output stage at the stance knee: the command
+    fell 63.7 -> 5.0 deg in one step. The last command is kept: the knee ramps to the stance knee."""
+    w, truths, _, _ = walk
+    cfg = ControllerConfig()
+    ctl = CrossingController(OraclePredictor(_WALK["ds"]), cfg)
+    s = clean_samples(w)
+    cmds = []
+    for t, v, h in s:
+        c = ctl.step(t, v, h)
+        cmds.append(c)
+        if c.state == "crossing" and c.knee_set_point_deg > 60.0:
+            break
+    flexed = cmds[-1].knee_set_point_deg
+    ctl.reset()
+    i = len(cmds)
+    after = [ctl.step(t, v, h) for t, v, h in s[i:]]
+    assert after[0].state == "stance" and after[0].knee_set_point_deg == flexed  # no time has passed on the new clock
+    prev = cmds[-1]
+    for c in after:  # (the first step after the reset starts the new clock: checked from the second on)
+        check_step(cfg, prev if prev is not cmds[-1] else None, c)
+        prev = c
+    knee = np.array([c.knee_set_point_deg for c in after])
+    t = np.array([c.t_s for c in after])
+    k = int(np.argmax(knee <= cfg.stance_knee_deg + 1e-9))
+    assert k > 0 and t[k] - t[0] >= (flexed - cfg.stance_knee_deg) / cfg.max_knee_rate_deg_s - 1e-9
+    # and the walk goes on: the later crossings are entered
+    assert sum(c.entered for c in after) == N_TRIALS - 1
+
+
+class OnsetKneeRecording(OraclePredictor):
+    def __init__(self, ds):
+        super().__init__(ds)
+        self.onset_knees = []
+
+    def predict(self, ankle_height_mm, pre_thigh_deg, leg_length_mm, onset_knee_deg=None):
+        self.onset_knees.append(onset_knee_deg)
+        return super().predict(ankle_height_mm, pre_thigh_deg, leg_length_mm, onset_knee_deg)
+
+
+@pytest.mark.parametrize("glitch", [1e9, -500.0, 400.0, 180.0, -90.0])
+def test_a_glitched_measured_knee_is_never_the_predictions_onset_knee(walk, glitch):
+    """An encoder value that no knee command could be (outside [knee_min_deg, knee_max_deg]) used to be
+    blended into the prediction's start: with the exported network every crossing became a fault ("crossing
+    estimator not built"), safe knee mid-swing. The last set point is taken instead, as with no encoder."""
+    w, truths, ds, _ = walk
+    cfg = ControllerConfig()
+    pred = OnsetKneeRecording(ds)
+    ctl = CrossingController(pred, cfg)
+    cmds = [ctl.step(t, v, h, knee_deg=glitch) for t, v, h in clean_samples(w)]
+    assert sum(c.entered for c in cmds) == N_TRIALS and not any(c.state == "fault" for c in cmds)
+    assert len(pred.onset_knees) == N_TRIALS
+    assert all(cfg.knee_min_deg <= k <= cfg.knee_max_deg for k in pred.onset_knees), pred.onset_knees
+    # a plausible measured knee is still the one used
+    pred2 = OnsetKneeRecording(ds)
+    ctl2 = CrossingController(pred2, cfg)
+    for (t, v, h), kn in zip(clean_samples(w), w["knee_deg"].tolist(), strict=True):
+        ctl2.step(t, v, h, knee_deg=kn)
+    assert len(pred2.onset_knees) == N_TRIALS
+    for k, tr in zip(pred2.onset_knees, truths, strict=True):
+        near = np.abs(w["t_s"] - tr["onset_t_s"]) < 0.2
+        assert w["knee_deg"][near].min() - 1e-9 <= k <= w["knee_deg"][near].max() + 1e-9

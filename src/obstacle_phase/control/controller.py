@@ -234,6 +234,9 @@ class CrossingController:
 
     # ------------------------------------------------------------------------------------------ state
     def reset(self) -> None:
+        """Forget the walk (clock, histories, swing, crossing, fault): back to stance. The last command is
+        kept as the output stage's start, so the command ramps from where the knee was to the stance knee at
+        ``max_knee_rate_deg_s``: a reset mid-crossing never drops the knee in one step."""
         self.state = STANCE
         self._gate.reset()
         self._level.reset()
@@ -248,7 +251,10 @@ class CrossingController:
         self._raw_t, self._raw_v = math.nan, math.nan  # the previous sample the gate accepted (spike test)
         self._reason = ""
         self._set_point = self._stance_knee
-        self._out = min(max(self._stance_knee, self._knee_min), self._knee_max)  # the last command, deg
+        # the last command, deg: kept across a reset (the knee is where it was: a reset mid-crossing ramps from
+        # there to the stance knee, it does not jump); at construction the stance knee
+        if not hasattr(self, "_out"):
+            self._out = min(max(self._stance_knee, self._knee_min), self._knee_max)
         self._out_t = math.nan  # its time on the sample clock
         self._progress = 0.0
         self._crossing_index = -1
@@ -284,7 +290,8 @@ class CrossingController:
     def step(self, t_s, thigh_deg, ankle_height_mm=math.nan, crossing_flag: bool = False,
              knee_deg=None) -> Command:
         """One control period. ``knee_deg``: the prosthesis' measured knee (encoder), used for the onset knee
-        of the prediction; without it the last set point is taken (the knee follows its command)."""
+        of the prediction when it lies inside [knee_min_deg, knee_max_deg]; without it (or outside that range, or not
+        finite) the last set point is taken (the knee follows its command)."""
         try:
             return self._step(t_s, thigh_deg, ankle_height_mm, crossing_flag, knee_deg)
         except Exception as exc:  # noqa: BLE001 - the loop must go on: any internal error is a fault
@@ -563,7 +570,10 @@ class CrossingController:
                 raise ValueError(f"the thigh's pre-angle window ({pre_t0:.3f}..{onset_t:.3f} s) holds too few "
                                  "samples")
             pre = np.interp(np.linspace(pre_t0, onset_t, self.pre_length), tp, vp)
-            knee0 = self._knee_meas if math.isfinite(self._knee_meas) else self._set_point
+            # the measured knee when it is a knee angle the command could have (a glitched encoder value, e.g.
+            # 1e9 or -500 deg, would be blended into the prediction's start: the last set point instead)
+            km = self._knee_meas
+            knee0 = km if self._knee_min <= km <= self._knee_max else self._set_point
             thigh_ref, knee_ref = self.predictor.predict(ankle, pre, float(c.leg_length_mm), onset_knee_deg=knee0)
             thigh_ref = np.asarray(thigh_ref, float)
             knee_ref = np.asarray(knee_ref, float)

@@ -16,7 +16,8 @@ onto the loop's ticks (``t = tick * dt``, so the replay is the same whether the 
 
 Without ``--offline`` the same command drives the real knee actuator (``DephyActuator(port=..., gear_ratio=...)``,
 position control): a bench test of the leg following the controller over a recorded walk. On the leg, the
-source is the wearer's IMUs instead of a recording (:class:`ImuSource`, ``--live``); the wiring:
+source is the wearer's IMUs instead of a recording (:class:`ImuSource`, from Python: ``run_osl(controller,
+ImuSource(...), actuator, rate_hz, log)``, which runs until the loop is stopped); the wiring:
 
 - **thigh angle** (the estimator's and the level-walking baseline's input): the OSL's own IMU (Lord
   Microstrain 3DM-CX5 on the thigh/socket frame, ``LordMicrostrainIMU``), its sagittal pitch = the thigh's
@@ -35,6 +36,8 @@ from __future__ import annotations
 
 import csv
 import math
+import os
+import tempfile
 import time
 from pathlib import Path
 
@@ -49,8 +52,12 @@ LOG_COLUMNS = ("t_s", "state", "knee_set_point_deg", "progress", "valid", "reaso
 
 #: actuator arguments: (name on the command line, lowest, highest, lowest excluded) of each checked number
 _ACTUATOR_LIMITS = {
-    "rate_hz": ("--rate-hz", 0.0, 1000.0, True),  # the controller's histories hold 4 s at up to 1 kHz
-    "gear_ratio": ("--gear-ratio", 0.0, 1000.0, True),  # a reduction: positive (a sign flip would invert the knee)
+    # the controller's histories hold 4 s at up to 1 kHz; below 5 Hz every sample is further than the sample gate's
+    # max_forward_gap_s (0.2 s) from the one before (a new clock each time: no sample would ever be used), and the
+    # loop would sleep that long between ticks
+    "rate_hz": ("--rate-hz", 5.0, 1000.0, False),
+    # a reduction, >= 1 (a sign flip would invert the knee; a ratio near 0 would scale every position to nothing)
+    "gear_ratio": ("--gear-ratio", 1.0, 1000.0, False),
     "knee_zero_rad": ("--knee-zero-rad", -2.0 * math.pi, 2.0 * math.pi, False),  # within one output turn
     "max_s": ("--max-s", 0.0, math.inf, True),
 }
@@ -121,14 +128,23 @@ class OnlineAnkleHeight:
 
     Velocity and height are integrated (trapezoid); while the foot stands still (|acceleration| below
     ``still_acc_mps2`` for ``still_s``) the velocity is zeroed and the height held (a zero-velocity update), so
-    velocity drift never outlives a step. What drift one swing (0.4-0.8 s) leaves in the height stays as an
-    offset of the next stance, which the controller's ankle tracker takes as the new ground level at each
-    landing; the lift of one step is what the trigger and the prediction need.
+    velocity drift never outlives a step. What drift one swing (0.4-0.8 s) leaves in the height is an offset of
+    the next stance, which the controller's ankle tracker takes as the new ground level at each landing (the lift
+    of one step is what the trigger and the prediction need); while still, the height also returns to 0 with the
+    time constant ``level_tau_s``, so the offsets of many steps never add up (they would: an accelerometer bias
+    of 0.02 m/s^2 alone leaves about 6 mm per swing, beyond the controller's ``max_abs_ankle_mm`` of 3 m within
+    half an hour of walking, after which no height is seen and no crossing triggered). A lift is not touched:
+    the foot is not still during it.
     """
 
-    def __init__(self, still_acc_mps2: float = 0.6, still_s: float = 0.08):
+    def __init__(self, still_acc_mps2: float = 0.6, still_s: float = 0.08, level_tau_s: float = 2.0):
         self.still_acc_mps2 = float(still_acc_mps2)
         self.still_s = float(still_s)
+        self.level_tau_s = float(level_tau_s)
+        for name in ("still_acc_mps2", "still_s", "level_tau_s"):
+            x = getattr(self, name)
+            if not (math.isfinite(x) and x > 0.0):
+                raise ConfigError(f"OnlineAnkleHeight {name}: expected a finite number > 0, got {x!r}")
         self.reset()
 
     def reset(self) -> None:
@@ -156,8 +172,9 @@ class OnlineAnkleHeight:
         else:
             self._still_since = math.nan
         still = math.isfinite(self._still_since) and t - self._still_since >= self.still_s
-        if still:
+        if still:  # a zero-velocity update; the height returns towards 0 (see the class)
             self._v = 0.0
+            self._h *= math.exp(-dt / self.level_tau_s)
         else:
             v_new = self._v + 0.5 * (a + self._a) * dt
             self._h += 0.5 * (self._v + v_new) * dt
@@ -197,15 +214,27 @@ def make_knee_actuator(offline: bool, port: str = "/dev/ttyACM0", gear_ratio: fl
     return DephyActuator(tag="knee", port=port, gear_ratio=gear_ratio, frequency=frequency_hz, offline=offline)
 
 
+#: run_osl's step times are kept for the last this many ticks (7 min at 150 Hz): a live run has no end, and its
+#: summary must not grow with it
+STEP_TIMES_KEPT = 1 << 16
+
+
 def run_osl(controller: CrossingController, source, actuator, rate_hz: float, log_path: Path | str,
             knee_zero_rad: float = 0.0, max_s: float | None = None, position_gains=(40.0, 0.0, 0.0, 0.0),
             report: bool = False) -> dict:
-    """Run the loop until the source ends (or ``max_s``); returns a summary (ticks, crossings, faults, steps).
+    """Run the loop until the source ends (or ``max_s``; a live source, ``duration_s`` inf, runs until the loop is
+    stopped); returns a summary (ticks, crossings, faults, step times of the last :data:`STEP_TIMES_KEPT` ticks).
 
     Every tick: ``read`` the source at the loop's time, ``controller.step``, ``actuator.set_output_position``
-    (``knee_zero_rad + radians(set point)``), ``actuator.update()``, one log row.
+    (``knee_zero_rad + radians(set point)``), ``actuator.update()``, one log row. The log is written to a new
+    temporary file beside ``log_path`` (never an existing file: a name in its place, or a link there, is not
+    touched) and renamed to ``log_path`` at the end; on an error it is removed.
     """
     check_actuator_arguments(rate_hz=rate_hz, knee_zero_rad=knee_zero_rad, max_s=max_s)
+    gap = float(controller.config.phase.max_forward_gap_s)
+    if 1.0 / float(rate_hz) > gap:
+        raise ConfigError(f"osl-replay --rate-hz: expected at least 1 / phase.max_forward_gap_s = {1.0 / gap:g} Hz "
+                          f"(a longer period is a time jump for the controller's sample gate), got {rate_hz!r}")
     require_opensourceleg()
     from opensourceleg.actuators.base import CONTROL_MODES
     from opensourceleg.utilities import SoftRealtimeLoop
@@ -213,48 +242,56 @@ def run_osl(controller: CrossingController, source, actuator, rate_hz: float, lo
     dt = 1.0 / float(rate_hz)
     knee_zero_rad = float(knee_zero_rad)
     kmin, kmax = float(controller.config.knee_min_deg), float(controller.config.knee_max_deg)
-    end_s = source.duration_s if max_s is None else min(source.duration_s, float(max_s))
-    n_ticks = math.floor(end_s / dt) + 1
+    end_s = float(source.duration_s) if max_s is None else min(float(source.duration_s), float(max_s))
+    n_ticks = math.floor(end_s / dt) + 1 if math.isfinite(end_s) else math.inf
     log_path = Path(log_path)
     log_path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = log_path.with_name(f".{log_path.name}.tmp")
-    state = {"i": 0, "crossings": 0, "faults": set(), "step_us": [], "refused": 0}
+    kept = np.zeros(STEP_TIMES_KEPT)
+    state = {"i": 0, "crossings": 0, "faults": set(), "refused": 0}
     loop = SoftRealtimeLoop(dt=dt, report=report)
-    with open(tmp, "w", newline="", encoding="utf-8") as fh, actuator:
-        writer = csv.writer(fh)
-        writer.writerow(LOG_COLUMNS)
-        actuator.set_control_mode(CONTROL_MODES.POSITION)
-        actuator.set_position_gains(*position_gains)
+    fd, tmp = tempfile.mkstemp(prefix=f".{log_path.name}.", suffix=".tmp", dir=log_path.parent)
+    try:
+        umask = os.umask(0)  # mkstemp creates 0600; the log is a file like any other: the umask decides
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh, actuator:
+            writer = csv.writer(fh)
+            writer.writerow(LOG_COLUMNS)
+            actuator.set_control_mode(CONTROL_MODES.POSITION)
+            actuator.set_position_gains(*position_gains)
 
-        def tick() -> int:
-            i = state["i"]
-            if i >= n_ticks:
-                return 0
-            t = i * dt
-            thigh, ankle, knee = source.read(t)
-            t0 = time.perf_counter_ns()
-            cmd = controller.step(t, thigh, ankle, knee_deg=knee)
-            us = (time.perf_counter_ns() - t0) / 1e3
-            pos = checked_position_rad(knee_zero_rad, cmd.knee_set_point_deg, kmin, kmax)
-            reason = cmd.reason
-            if pos is None:  # never sent: the actuator holds its last position
-                state["refused"] += 1
-                reason = f"position not sent (knee command {cmd.knee_set_point_deg!r} deg); {reason}"
-            else:
-                actuator.set_output_position(pos)
-            actuator.update()
-            writer.writerow((f"{t:.6f}", cmd.state, f"{cmd.knee_set_point_deg:.4f}", f"{cmd.progress:.4f}",
-                             int(cmd.valid), reason, cmd.crossing_index, f"{us:.1f}"))
-            state["crossings"] += int(cmd.entered)
-            if cmd.state == "fault":
-                state["faults"].add(cmd.reason)
-            state["step_us"].append(us)
-            state["i"] = i + 1
-            return 1
+            def tick() -> int:
+                i = state["i"]
+                if i >= n_ticks:
+                    return 0
+                t = i * dt
+                thigh, ankle, knee = source.read(t)
+                t0 = time.perf_counter_ns()
+                cmd = controller.step(t, thigh, ankle, knee_deg=knee)
+                us = (time.perf_counter_ns() - t0) / 1e3
+                pos = checked_position_rad(knee_zero_rad, cmd.knee_set_point_deg, kmin, kmax)
+                reason = cmd.reason
+                if pos is None:  # never sent: the actuator holds its last position
+                    state["refused"] += 1
+                    reason = f"position not sent (knee command {cmd.knee_set_point_deg!r} deg); {reason}"
+                else:
+                    actuator.set_output_position(pos)
+                actuator.update()
+                writer.writerow((f"{t:.6f}", cmd.state, f"{cmd.knee_set_point_deg:.4f}", f"{cmd.progress:.4f}",
+                                 int(cmd.valid), reason, cmd.crossing_index, f"{us:.1f}"))
+                state["crossings"] += int(cmd.entered)
+                if cmd.state == "fault" and len(state["faults"]) < 100:  # the distinct reasons, a bounded set
+                    state["faults"].add(cmd.reason)
+                kept[i % STEP_TIMES_KEPT] = us
+                state["i"] = i + 1
+                return 1
 
-        loop.run(tick)
-    tmp.replace(log_path)
-    su = np.asarray(state["step_us"]) if state["step_us"] else np.zeros(1)
+            loop.run(tick)
+        os.replace(tmp, log_path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    su = kept[:min(state["i"], STEP_TIMES_KEPT)] if state["i"] else np.zeros(1)
     return {"ticks": state["i"], "rate_hz": float(rate_hz), "crossings": state["crossings"],
             "refused": state["refused"],
             "faults": sorted(state["faults"]), "log": str(log_path), "step_p50_us": float(np.percentile(su, 50)),
