@@ -157,20 +157,54 @@ def prepare_cs(t_buf, v_buf, k, n, l1, case, amplitude, decay_k, num_cycles, dec
 
 
 # ----------------------------------------------------------------------------- the compiled update
-# An in-swing update is one call of :func:`_swing_core` (a Python-to-numba call costs ~0.1 us per array argument,
-# and the update's Python about as much as 3-4 DTW passes: docs/notes/estimator.md). Its constants, its per-swing
-# state and every buffer live in one float64 array (the *arena*), carved into views by the offsets below;
-# only the kernel's int64 path lengths are a second array.
-(_M, _L1, _N, _CAP, _MK, _RECENT_Q, _AMP, _DK, _NCYC, _DC, _ALIGN_SAMPLES, _ALIGN_SKIP_FIRST, _TY_SHRINK, _TY_NONE,
- _RS_START, _GRID, _SHORT_FIRST, _LONG_CONSECUTIVE, _LONG_WINDOW, _RESCAN_COST, _COARSE_POINTS, _SCAN_POINTS,
- _SCAN_PER_UPDATE, _SY_STEP_FIRST, _SY_MIN_FIRST, _SY_STEP_TRACK, _SY_MIN_TRACK, _MONOTONE, _LONG_THRESHOLD,
- _RESTART_MAX_PROGRESS, _N_SPEC,
- # offsets of the arrays in the arena
+# An in-swing update is one call of :func:`_swing_core` (a Python-to-numba call costs ~0.1 us per array argument, a
+# record or NamedTuple argument microseconds, and the update's Python about as much as 3-4 DTW passes:
+# docs/notes/estimator.md). Its constants, its per-swing state and every buffer live in two arrays, the *arena*:
+# ``a`` (float64) holds the float slots below, then every float buffer; ``ia`` (int64) the int slots below (counts,
+# flags as 0 / 1, the offsets of a's buffers), then the DTW kernels' path lengths. The slots are named once, here,
+# and both sides (the kernel and PhaseEstimator) index with these names.
+#: the int slots of ``ia``
+(_M,  # m, the reference's length, samples
+ _L1,  # l1, the transition's length, samples
+ _N,  # n, CS's length, points
+ _CAP,  # the swing buffer's capacity, samples
+ _MK,  # the reference knee's length, samples
+ _RECENT_Q,  # restart_mean_samples - 1: the recent samples averaged with the new one (false-onset check)
+ _ALIGN_SAMPLES, _ALIGN_SKIP_FIRST,  # the t_y alignment: samples averaged, skip the first (0 / 1)
+ _TY_NONE,  # ty_mode == "none" (0 / 1)
+ _GRID,  # search == "grid" (0 / 1)
+ _SHORT_FIRST, _LONG_CONSECUTIVE, _LONG_WINDOW,  # short_first_updates, long_consecutive_updates, long_window_samples
+ _COARSE_POINTS, _SCAN_POINTS, _SCAN_PER_UPDATE,  # coarse_points, sy_scan_points, sy_scan_per_update
+ _MONOTONE,  # monotone (0 / 1)
+ _N_SPEC,  # the packed SearchSpec's length
+ # offsets of a's buffers
  _O_T, _O_V, _O_CS, _O_RS, _O_ROWS, _O_SEG, _O_RES, _O_SCRATCH, _O_OUT, _O_SPEC, _O_KNEE, _O_RESULT,
  _O_SROWS, _O_SSEG, _O_SLANEP, _O_SRES,
  # the swing's state (reset by PhaseEstimator._start_swing_state)
- _UPDATES, _CONSECUTIVE, _CASE, _PREV_SY, _PREV_NM, _PREV_DTY, _PREV_COST, _PREV_END, _PREV_ELAPSED, _ALIGN_N,
- _ALIGN_V, _CS_START, _PROGRESS, _K, _HEADER) = range(62)
+ _UPDATES,  # in-swing updates so far
+ _CONSECUTIVE,  # consecutive updates with progress above long_progress_threshold
+ _CASE,  # the extension of the last update (extension.SHORT / LONG)
+ _ALIGN_N,  # samples in the t_y alignment's mean so far
+ _K,  # samples in the swing buffer
+ _I_SLOTS) = range(40)
+#: the float slots of ``a``
+(_AMP, _DK, _NCYC, _DC,  # sin_amplitude_deg, sin_decay_k, sin_num_cycles, lin_decay_c
+ _TY_SHRINK,  # ty_shrink_deg
+ _RS_START,  # the reference's start value for the t_y alignment, deg
+ _RESCAN_COST,  # rescan_cost_deg
+ _SY_STEP_FIRST, _SY_MIN_FIRST, _SY_STEP_TRACK, _SY_MIN_TRACK,  # the compass steps: first updates, then tracking
+ _LONG_THRESHOLD,  # long_progress_threshold
+ _RESTART_MAX_PROGRESS,  # restart_max_progress
+ # the swing's state
+ _PREV_SY, _PREV_NM, _PREV_DTY, _PREV_COST,  # the last match: s_y, window n', t_y offset, cost
+ _PREV_END,  # the last match's end (plus its segment fraction), index into RS'
+ _PREV_ELAPSED,  # the swing's elapsed time at the last update, s
+ _ALIGN_V,  # the t_y alignment's mean, deg
+ _CS_START,  # the measured start value the alignment maps RS_1 onto, deg
+ _PROGRESS,  # the last reported progress
+ _F_SLOTS) = range(23)
+#: where the buffers start after the slots (a multiple of 8 elements: 64-byte aligned)
+_I_HEAD, _F_HEAD = -(-_I_SLOTS // 8) * 8, -(-_F_SLOTS // 8) * 8
 #: what _swing_core's result vector holds (what an Estimate needs)
 _RESULT_FIELDS = ("progress", "knee_command_deg", "match_end", "t_y", "s_y", "s_x", "case", "cost", "evaluations")
 _new_tuple = tuple.__new__
@@ -182,26 +216,26 @@ _SAMPLE, _MATCH_ONLY = 0, 1
 
 
 @nb.njit(cache=True, nogil=True, inline="always")
-def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
+def _swing_update(a, ia, t, v, drop, mode, heuristic, grid):
     """One in-swing update (``mode`` _SAMPLE: the false-onset check, the sample appended to the swing buffer, the
-    match) or the match alone (_MATCH_ONLY) on the arena ``a``, searching with ``heuristic`` (the signature of
+    match) or the match alone (_MATCH_ONLY) on the arena ``a``, ``ia``, searching with ``heuristic`` (the signature of
     :func:`~obstacle_phase.phase.search.heuristic_search`) or, when the config says grid, ``grid``
     (:func:`~obstacle_phase.phase.search.grid_search`'s); returns _OK (the result vector filled), _RESTART (a
     false onset: nothing changed) or _NO_MATCH. ``drop``: how far (deg) the recent samples' mean may fall below
     the swing's start before the onset counts as false."""
-    m = int(a[_M])
-    l1 = int(a[_L1])
-    n = int(a[_N])
-    cap = int(a[_CAP])
-    o = int(a[_O_T])
+    m = ia[_M]
+    l1 = ia[_L1]
+    n = ia[_N]
+    cap = ia[_CAP]
+    o = ia[_O_T]
     tb = a[o:o + cap]
-    o = int(a[_O_V])
+    o = ia[_O_V]
     vb = a[o:o + cap]
-    k = int(a[_K])
+    k = ia[_K]
     if mode == _SAMPLE:
         # a false onset (noise at a flat bottom, or while the thigh is still falling): the recent samples'
         # mean falls below the swing's start by more than the noise allows, early in the swing
-        q = min(k, int(a[_RECENT_Q]))
+        q = min(k, ia[_RECENT_Q])
         acc = v
         for i in range(k - q, k):
             acc += vb[i]
@@ -217,18 +251,18 @@ def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
         tb[k] = t
         vb[k] = v
         k += 1
-        a[_K] = k
-    updates = int(a[_UPDATES])
-    if updates < a[_SHORT_FIRST] or a[_CONSECUTIVE] < a[_LONG_CONSECUTIVE]:
+        ia[_K] = k
+    updates = ia[_UPDATES]
+    if updates < ia[_SHORT_FIRST] or ia[_CONSECUTIVE] < ia[_LONG_CONSECUTIVE]:
         case = SHORT
     else:
         case = LONG
-    a[_CASE] = case
-    o = int(a[_O_CS])
+    ia[_CASE] = case
+    o = ia[_O_CS]
     cs = a[o:o + l1 + n]
     prepare_cs(tb, vb, k, n, l1, case, a[_AMP], a[_DK], a[_NCYC], a[_DC], cs)
-    align_samples = int(a[_ALIGN_SAMPLES])
-    align_n = int(a[_ALIGN_N])
+    align_samples = ia[_ALIGN_SAMPLES]
+    align_n = ia[_ALIGN_N]
     rs_start = a[_RS_START]
     if align_n < align_samples and k > align_n:
         # the start value for the t_y alignment: mean of the align_samples raw samples right after the
@@ -236,7 +270,7 @@ def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
         # the minimum search (about 2 sigma at 1 deg noise, which shifted the whole transform); the next
         # ones are not selected. Fixed once they have arrived, so the buffer's thinning cannot move it.
         # (A sum in order then a division: NumPy's mean, bit for bit, below 8 samples.)
-        if k == 1 or a[_ALIGN_SKIP_FIRST] == 0.0:
+        if k == 1 or ia[_ALIGN_SKIP_FIRST] == 0:
             first = 0
             count = min(align_samples, k)
         else:
@@ -246,7 +280,7 @@ def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
         for i in range(first, first + count):
             acc += vb[i]
         a[_ALIGN_V] = acc / count
-        a[_ALIGN_N] = count
+        ia[_ALIGN_N] = count
         cs_start = a[_ALIGN_V]
         ts = a[_TY_SHRINK]
         if ts > 0:
@@ -255,11 +289,11 @@ def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
             # prediction)
             d = cs_start - rs_start
             cs_start = rs_start + d * d * d / (d * d + ts * ts)
-        if a[_TY_NONE] != 0.0:
+        if ia[_TY_NONE] != 0:
             cs_start = rs_start  # t_y keeps the reference's own start (no alignment)
         a[_CS_START] = cs_start  # fixed with the alignment, so computed once with it
     cs_start = a[_CS_START]
-    o = int(a[_O_RS]) + case * (l1 + m)
+    o = ia[_O_RS] + case * (l1 + m)
     rs = a[o:o + l1 + m]
     elapsed = t - tb[0]
     prev_elapsed = a[_PREV_ELAPSED]
@@ -277,45 +311,47 @@ def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
         e_prev = a[_PREV_END] - l1
         e_pred = l1 + e_prev * (elapsed / prev_elapsed if prev_elapsed > 0 else 1.0)
         e_pred = round(min(max(e_pred, float(l1)), float(l1 + m - 1)))
-        long_window = int(a[_LONG_WINDOW])
+        long_window = ia[_LONG_WINDOW]
         end_lo = max(l1, e_pred - long_window)
         end_hi = min(l1 + m - 1, e_pred + long_window)
     cols = l1 + m
-    o = int(a[_O_ROWS])
+    o = ia[_O_ROWS]
     rows = a[o:o + 8 * cols].reshape(2, 4, cols)
-    o = int(a[_O_SEG])
+    o = ia[_O_SEG]
     seg = a[o:o + 8 * cols].reshape(2, 4, cols)
-    o = int(a[_O_RES])
+    o = ia[_O_RES]
     res = a[o:o + 16].reshape(4, 4)
-    o = int(a[_O_SCRATCH])
+    o = ia[_O_SCRATCH]
     scratch = a[o:o + SCRATCH_ROWS * LANES].reshape(SCRATCH_ROWS, LANES)
-    # the lane-parallel kernel's buffers (dtw.SimdWork); ``plen`` holds both kernels' path lengths
-    o = int(a[_O_SROWS])
+    # the lane-parallel kernel's buffers (dtw.SimdWork); ``ia`` holds both kernels' path lengths after its slots
+    o = ia[_O_SROWS]
     srows = a[o:o + 2 * (cols + COL_PAD) * LANES].reshape(2, cols + COL_PAD, LANES)
-    o = int(a[_O_SSEG])
+    o = ia[_O_SSEG]
     sseg = a[o:o + 2 * (cols + COL_PAD) * LANES].reshape(2, cols + COL_PAD, LANES)
-    o = int(a[_O_SLANEP])
+    o = ia[_O_SLANEP]
     slanep = a[o:o + LP_ROWS * LANES].reshape(LP_ROWS, LANES)
-    o = int(a[_O_SRES])
+    o = ia[_O_SRES]
     sres = a[o:o + 4 * LANES].reshape(LANES, 4)
-    plen1 = plen[:8 * cols].reshape(2, 4, cols)
-    splen = plen[8 * cols:8 * cols + 2 * (cols + COL_PAD) * LANES].reshape(2, cols + COL_PAD, LANES)
-    o = int(a[_O_OUT])
+    o = _I_HEAD
+    plen1 = ia[o:o + 8 * cols].reshape(2, 4, cols)
+    o += 8 * cols
+    splen = ia[o:o + 2 * (cols + COL_PAD) * LANES].reshape(2, cols + COL_PAD, LANES)
+    o = ia[_O_OUT]
     out = a[o:o + OUT_LEN]
-    o = int(a[_O_SPEC])
-    spec = a[o:o + int(a[_N_SPEC])]
+    o = ia[_O_SPEC]
+    spec = a[o:o + ia[_N_SPEC]]
     pb = Problem(cs, rs, l1, m, cs_start, rs_start, end_lo, end_hi)
-    if a[_GRID] != 0.0:
+    if ia[_GRID] != 0:
         grid(pb, spec, Work(rows, plen1, seg, res), scratch, out)
     else:
-        short_first = int(a[_SHORT_FIRST])
+        short_first = ia[_SHORT_FIRST]
         first_updates = updates < short_first
         # a coarse window scan on the first updates, and again whenever the last match was poor (the
         # tracked window can get stuck where a flat start made every window look alike)
         rescan = first_updates or a[_PREV_COST] > a[_RESCAN_COST]
-        coarse = int(a[_COARSE_POINTS]) if rescan else 0
-        scan_points = int(a[_SCAN_POINTS])
-        scan_per_update = int(a[_SCAN_PER_UPDATE])
+        coarse = ia[_COARSE_POINTS] if rescan else 0
+        scan_points = ia[_SCAN_POINTS]
+        scan_per_update = ia[_SCAN_PER_UPDATE]
         if first_updates:
             sy_step, sy_min_step = a[_SY_STEP_FIRST], a[_SY_MIN_FIRST]
         else:
@@ -326,7 +362,7 @@ def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
                       updates * scan_per_update, sy_step, sy_min_step)
         heuristic(pb, start, spec, Work(rows, plen1, seg, res), SimdWork(srows, splen, sseg, slanep, sres), scratch,
                   out)
-    a[_UPDATES] = updates + 1
+    ia[_UPDATES] = updates + 1
     cost = out[0]
     end = int(out[1])
     if end < 0 or not math.isfinite(cost):
@@ -343,15 +379,15 @@ def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
     a[_PREV_ELAPSED] = elapsed
     p = (end + frac - l1) / (m - 1)
     p = 0.0 if p < 0.0 else (min(p, 1.0))
-    if a[_MONOTONE] != 0.0 and p < a[_PROGRESS]:
+    if ia[_MONOTONE] != 0 and p < a[_PROGRESS]:
         p = a[_PROGRESS]
     a[_PROGRESS] = p
-    a[_CONSECUTIVE] = a[_CONSECUTIVE] + 1 if p > a[_LONG_THRESHOLD] else 0
-    mk = int(a[_MK])
-    o = int(a[_O_RESULT])
+    ia[_CONSECUTIVE] = ia[_CONSECUTIVE] + 1 if p > a[_LONG_THRESHOLD] else 0
+    mk = ia[_MK]
+    o = ia[_O_RESULT]
     r = a[o:o + 9]
     r[0] = p
-    r[1] = a[int(a[_O_KNEE]) + round(p * (mk - 1))]
+    r[1] = a[ia[_O_KNEE] + round(p * (mk - 1))]
     r[2] = end
     r[3] = out[3]
     r[4] = s_y
@@ -363,9 +399,9 @@ def _swing_update(a, plen, t, v, drop, mode, heuristic, grid):
 
 
 @nb.njit(cache=True, nogil=True)
-def _swing_core(a, plen, t, v, drop, mode):
+def _swing_core(a, ia, t, v, drop, mode):
     """:func:`_swing_update` with the compiled searches (the estimator's own core)."""
-    return _swing_update(a, plen, t, v, drop, mode, heuristic_search, grid_search)
+    return _swing_update(a, ia, t, v, drop, mode, heuristic_search, grid_search)
 
 
 def make_core(heuristic, grid):
@@ -377,8 +413,8 @@ def make_core(heuristic, grid):
         return _swing_core
     body = _swing_update.py_func
 
-    def core(a, plen, t, v, drop, mode):
-        return body(a, plen, t, v, drop, mode, heuristic, grid)
+    def core(a, ia, t, v, drop, mode):
+        return body(a, ia, t, v, drop, mode, heuristic, grid)
 
     return core
 
@@ -450,16 +486,16 @@ class PhaseEstimator(GatedMethod):
                  ("result", len(_RESULT_FIELDS)), ("srows", 2 * (cols + COL_PAD) * LANES),
                  ("sseg", 2 * (cols + COL_PAD) * LANES), ("slanep", LP_ROWS * LANES), ("sres", 4 * LANES)]
         offsets = {}
-        pos = _HEADER
+        pos = _F_HEAD
         for name, size in sizes:
             offsets[name] = pos
             pos += size
         a = self._arena = np.zeros(pos)
-        # the kernels' path lengths (int64): the 4-lane kernel's (2, 4, cols), then the lane-parallel one's
-        self._plen = np.zeros(8 * cols + 2 * (cols + COL_PAD) * LANES, dtype=np.int64)
-        (a[_O_T], a[_O_V], a[_O_CS], a[_O_RS], a[_O_ROWS], a[_O_SEG], a[_O_RES], a[_O_SCRATCH], a[_O_OUT], a[_O_SPEC],
-         a[_O_KNEE], a[_O_RESULT], a[_O_SROWS], a[_O_SSEG], a[_O_SLANEP], a[_O_SRES]) = (offsets[name]
-                                                                                    for name, _ in sizes)
+        # the int slots, then the kernels' path lengths: the 4-lane kernel's (2, 4, cols), then the lane-parallel one's
+        ia = self._ia = np.zeros(_I_HEAD + 8 * cols + 2 * (cols + COL_PAD) * LANES, dtype=np.int64)
+        (ia[_O_T], ia[_O_V], ia[_O_CS], ia[_O_RS], ia[_O_ROWS], ia[_O_SEG], ia[_O_RES], ia[_O_SCRATCH], ia[_O_OUT],
+         ia[_O_SPEC], ia[_O_KNEE], ia[_O_RESULT], ia[_O_SROWS], ia[_O_SSEG], ia[_O_SLANEP],
+         ia[_O_SRES]) = (offsets[name] for name, _ in sizes)
 
         def view(name, size, shape=None):
             o = offsets[name]
@@ -475,7 +511,7 @@ class PhaseEstimator(GatedMethod):
         view("spec", spec.size)[:] = spec
         self._cs = view("cs", l1 + n)
         # the DTW kernel's buffers (4 lanes: the compass directions)
-        self._work = Work(view("rows", 8 * cols, (2, 4, cols)), self._plen[:8 * cols].reshape(2, 4, cols),
+        self._work = Work(view("rows", 8 * cols, (2, 4, cols)), ia[_I_HEAD:_I_HEAD + 8 * cols].reshape(2, 4, cols),
                           view("seg", 8 * cols, (2, 4, cols)), view("res", 16, (4, 4)))
         self._out = view("out", OUT_LEN)
         self._scratch = view("scratch", SCRATCH_ROWS * LANES, (SCRATCH_ROWS, LANES))
@@ -486,21 +522,21 @@ class PhaseEstimator(GatedMethod):
         # the reference's start value for the t_y alignment, averaged like the measured one (a noisy first
         # sample of a measured reference would otherwise shift the whole transform)
         self._rs_start = float(np.mean(rs[: max(1, min(int(c.align_samples), m))]))
-        a[_M], a[_L1], a[_N], a[_CAP], a[_MK] = m, l1, n, cap, mk
-        a[_RECENT_Q] = int(c.restart_mean_samples) - 1
+        ia[_M], ia[_L1], ia[_N], ia[_CAP], ia[_MK] = m, l1, n, cap, mk
+        ia[_RECENT_Q] = int(c.restart_mean_samples) - 1
         a[_AMP], a[_DK], a[_NCYC], a[_DC] = (float(c.sin_amplitude_deg), float(c.sin_decay_k),
                                              float(c.sin_num_cycles), float(c.lin_decay_c))
-        a[_ALIGN_SAMPLES], a[_ALIGN_SKIP_FIRST] = int(c.align_samples), bool(c.align_skip_first)
-        a[_TY_SHRINK], a[_TY_NONE] = float(c.ty_shrink_deg), c.ty_mode == "none"
-        a[_RS_START], a[_GRID] = self._rs_start, c.search == "grid"
-        a[_SHORT_FIRST], a[_LONG_CONSECUTIVE] = int(c.short_first_updates), int(c.long_consecutive_updates)
-        a[_LONG_WINDOW], a[_RESCAN_COST] = int(c.long_window_samples), float(c.rescan_cost_deg)
-        a[_COARSE_POINTS], a[_SCAN_POINTS], a[_SCAN_PER_UPDATE] = (int(c.coarse_points), int(c.sy_scan_points),
-                                                                   int(c.sy_scan_per_update))
+        ia[_ALIGN_SAMPLES], ia[_ALIGN_SKIP_FIRST] = int(c.align_samples), bool(c.align_skip_first)
+        a[_TY_SHRINK], ia[_TY_NONE] = float(c.ty_shrink_deg), c.ty_mode == "none"
+        a[_RS_START], ia[_GRID] = self._rs_start, c.search == "grid"
+        ia[_SHORT_FIRST], ia[_LONG_CONSECUTIVE] = int(c.short_first_updates), int(c.long_consecutive_updates)
+        ia[_LONG_WINDOW], a[_RESCAN_COST] = int(c.long_window_samples), float(c.rescan_cost_deg)
+        ia[_COARSE_POINTS], ia[_SCAN_POINTS], ia[_SCAN_PER_UPDATE] = (int(c.coarse_points), int(c.sy_scan_points),
+                                                                      int(c.sy_scan_per_update))
         a[_SY_STEP_FIRST], a[_SY_MIN_FIRST] = float(c.sy_step), float(c.sy_min_step)
         a[_SY_STEP_TRACK], a[_SY_MIN_TRACK] = float(c.sy_track_step), float(c.sy_min_step)
-        a[_MONOTONE], a[_LONG_THRESHOLD] = bool(c.monotone), float(c.long_progress_threshold)
-        a[_RESTART_MAX_PROGRESS], a[_N_SPEC] = float(c.restart_max_progress), spec.size
+        ia[_MONOTONE], a[_LONG_THRESHOLD] = bool(c.monotone), float(c.long_progress_threshold)
+        a[_RESTART_MAX_PROGRESS], ia[_N_SPEC] = float(c.restart_max_progress), spec.size
         # the search functions (compiled); benchmarks/phase_latency.py swaps in the same code with tslearn's DTW
         # (the properties below then build the core with them: make_core)
         self._searches = (heuristic_search, grid_search)
@@ -537,14 +573,14 @@ class PhaseEstimator(GatedMethod):
         self._start_swing_state()
 
     def _start_swing_state(self) -> None:
-        a = self._arena
-        a[_UPDATES] = a[_CONSECUTIVE] = 0
-        a[_CASE] = SHORT
+        a, ia = self._arena, self._ia
+        ia[_UPDATES] = ia[_CONSECUTIVE] = 0
+        ia[_CASE] = SHORT
         a[_PREV_SY] = a[_PREV_NM] = 1.0
         a[_PREV_DTY] = a[_PREV_COST] = 0.0
         a[_PREV_END] = float(self._l1)
         a[_PREV_ELAPSED] = 0.0
-        a[_ALIGN_N] = 0
+        ia[_ALIGN_N] = 0
         a[_ALIGN_V] = 0.0
         a[_CS_START] = self._rs_start
         a[_PROGRESS] = 0.0
@@ -560,12 +596,12 @@ class PhaseEstimator(GatedMethod):
         if not self._in_swing:
             return self._pre_onset(t, v)
         drop = max(self._restart_drop, self._onset.noise_sigma_deg())
-        code = self._core(self._arena, self._plen, t, v, drop, _SAMPLE)
+        code = self._core(self._arena, self._ia, t, v, drop, _SAMPLE)
         if code == _RESTART:
             # the thigh fell well below the swing's start early on: that onset was false, restart the search
             self._in_swing = False
             self._onset.rearm()
-            self._buf.k = int(self._arena[_K])
+            self._buf.k = int(self._ia[_K])
             return self._pre_onset(t, v)
         return self._estimate(code)
 
@@ -584,8 +620,8 @@ class PhaseEstimator(GatedMethod):
                 self._in_swing = True
                 self._swing_index += 1
                 self._start_swing_state()
-                self._arena[_K] = self._buf.k  # the in-swing buffer is _swing_core's from here on
-                return self._estimate(self._core(self._arena, self._plen, t, v, 0.0, _MATCH_ONLY))
+                self._ia[_K] = self._buf.k  # the in-swing buffer is _swing_core's from here on
+                return self._estimate(self._core(self._arena, self._ia, t, v, 0.0, _MATCH_ONLY))
         return self._idle()
 
     def _estimate(self, code: int) -> Estimate:
