@@ -101,6 +101,7 @@ from obstacle_phase.phase.extension import (
     EXTENSION_NAMES,
     LONG,
     SHORT,
+    Transitions,
     first_slope,
     write_lin_extension,
     write_sin_extension,
@@ -124,8 +125,9 @@ _COST_CODES = {"abs": COST_ABS, "squared": COST_SQUARED, "segment": COST_SEGMENT
 
 
 @nb.njit(cache=True, nogil=True)
-def prepare_cs(t_buf, v_buf, k, n, l1, case, amplitude, decay_k, num_cycles, decay_c, cs_out):
-    """Build CS' into ``cs_out`` (l1 + n,) from the first ``k`` raw samples (times s, angles deg).
+def _prepare_cs(t_buf, v_buf, k, n, l1, case, shape, cs_out):
+    """Build CS' into ``cs_out`` (l1 + n,) from the first ``k`` raw samples (times s, angles deg), with the
+    transition ``case`` (SHORT or LONG) of the :class:`~obstacle_phase.phase.extension.Transitions` ``shape``.
 
     CS is the raw thigh resampled by time onto n equally spaced instants from onset to the newest sample
     (linear interpolation); the extension's base b is CS_1.
@@ -151,9 +153,9 @@ def prepare_cs(t_buf, v_buf, k, n, l1, case, amplitude, decay_k, num_cycles, dec
             cs_out[l1 + i] = v_buf[src] + w * (v_buf[src + 1] - v_buf[src])
     b = cs_out[l1]
     if case == SHORT:
-        write_sin_extension(cs_out, l1, b, amplitude, decay_k, num_cycles)
+        write_sin_extension(cs_out, l1, b, shape.amplitude_deg, shape.decay_k, shape.num_cycles)
     else:
-        write_lin_extension(cs_out, l1, b, first_slope(cs_out[l1:], n), decay_c)
+        write_lin_extension(cs_out, l1, b, first_slope(cs_out[l1:], n), shape.decay_c)
 
 
 # ----------------------------------------------------------------------------- the compiled update
@@ -260,7 +262,7 @@ def _swing_update(a, ia, t, v, drop, mode, heuristic, grid):
     ia[_CASE] = case
     o = ia[_O_CS]
     cs = a[o:o + l1 + n]
-    prepare_cs(tb, vb, k, n, l1, case, a[_AMP], a[_DK], a[_NCYC], a[_DC], cs)
+    _prepare_cs(tb, vb, k, n, l1, case, Transitions(a[_AMP], a[_DK], a[_NCYC], a[_DC]), cs)
     align_samples = ia[_ALIGN_SAMPLES]
     align_n = ia[_ALIGN_N]
     rs_start = a[_RS_START]

@@ -17,12 +17,26 @@ of what they have (zero for one point), so any length is accepted.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
 
 SHORT, LONG = 0, 1
 EXTENSION_NAMES = ("short", "long")
+
+
+class Transitions(NamedTuple):
+    """The two transitions' shapes (``PhaseConfig``'s fields of the same meaning)."""
+
+    #: Case 1's amplitude A, degrees (``sin_amplitude_deg``)
+    amplitude_deg: float
+    #: Case 1's decay k (``sin_decay_k``)
+    decay_k: float
+    #: Case 1's cycles (``sin_num_cycles``)
+    num_cycles: float
+    #: Case 2's decay c (``lin_decay_c``)
+    decay_c: float
 
 
 @nb.njit(cache=True, nogil=True)
