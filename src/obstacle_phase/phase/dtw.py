@@ -103,7 +103,7 @@ def make_work(n_lanes: int, m_cols: int) -> Work:
 
 
 @nb.njit(cache=True, nogil=True, inline="always")
-def band_half_width(n_matched, slope, band_min, band_frac):
+def _band_half_width(n_matched, slope, band_min, band_frac):
     """Half width of the band in RS samples: wide enough for local warping, never narrower than the slope
     (so that consecutive rows always overlap and a path exists)."""
     h = band_frac * n_matched
@@ -120,7 +120,7 @@ def band_geometry(n_rows, m_cols, l1, n_matched, band_min, band_frac):
     n = n_rows - l1
     slope = (n_matched - 1.0) / (n - 1.0) if n > 1 else 0.0
     slope = max(slope, 0.0)
-    h = band_half_width(n_matched, slope, band_min, band_frac)
+    h = _band_half_width(n_matched, slope, band_min, band_frac)
     hi0 = min(int(np.ceil(0.0 + h)), m_cols - 1)  # row 0's band (centre 0, or l1 = 0: also 0)
     top = float(l1 - 1) if l1 > 0 else 0.0
     if n_rows > l1:
@@ -159,7 +159,7 @@ def band_cells(n_rows, m_cols, l1, n_matched, band_min, band_frac):
 
 
 @nb.njit(cache=True, nogil=True, inline="always")
-def local_cost(xi, lo_j, hi_j, sq, warp_penalty, jf, centre):
+def _local_cost(xi, lo_j, hi_j, sq, warp_penalty, jf, centre):
     """Local cost of CS value ``xi`` against one column: the distance to the segment [lo_j, hi_j] (the point
     costs have lo_j = hi_j = f_j: then it is |xi - f_j|, bit for bit), squared when ``sq``, plus the soft-band
     penalty for the column's position ``jf`` (j, or j + 0.5 for the segment cost). Scalars only: no array
@@ -170,7 +170,7 @@ def local_cost(xi, lo_j, hi_j, sq, warp_penalty, jf, centre):
 
 
 @nb.njit(cache=True, nogil=True, inline="always")
-def cell_step(c, left, left_len, up, up_len, diag, diag_len):
+def _cell_step(c, left, left_len, up, up_len, diag, diag_len):
     """``(D[i, j], path length)`` from the local cost and the three predecessors, with the plain recursion's
     ties (left, then up if strictly lower, then diagonal if lower or equal), in a form whose serial chain along
     the row (``left -> D[i, j]``) is one minimum and one addition: up and diagonal are combined first."""
@@ -329,7 +329,7 @@ def banded_open_end_lanes(cs, rs, l1, s_y, t_y, n_lanes, n_matched, band, end_lo
                 left = 0.0
                 for jj in range(lo, hi + 1):
                     j = nb.uint64(jj)
-                    left = local_cost(xi, seg[0, q, j], seg[1, q, j], sq, warp_penalty, jf, centre) + left
+                    left = _local_cost(xi, seg[0, q, j], seg[1, q, j], sq, warp_penalty, jf, centre) + left
                     jf += 1.0
                     rows[p, q, j] = left
                     plen[p, q, j] = jj - lo + 1
@@ -344,11 +344,11 @@ def banded_open_end_lanes(cs, rs, l1, s_y, t_y, n_lanes, n_matched, band, end_lo
                 if sq:
                     for jj in range(lo, hi + 1):
                         j = nb.uint64(jj)
-                        c = local_cost(xi, seg[0, q, j], seg[1, q, j], True, warp_penalty, jf, centre)
+                        c = _local_cost(xi, seg[0, q, j], seg[1, q, j], True, warp_penalty, jf, centre)
                         jf += 1.0
                         up = rows[r, q, j]
                         up_len = plen[r, q, j]
-                        left, left_len = cell_step(c, left, left_len, up, up_len, diag, diag_len)
+                        left, left_len = _cell_step(c, left, left_len, up, up_len, diag, diag_len)
                         rows[p, q, j] = left
                         plen[p, q, j] = left_len
                         diag = up
@@ -356,11 +356,11 @@ def banded_open_end_lanes(cs, rs, l1, s_y, t_y, n_lanes, n_matched, band, end_lo
                 else:  # the same loop with the point or segment cost (the select on `sq` constant-folded)
                     for jj in range(lo, hi + 1):
                         j = nb.uint64(jj)
-                        c = local_cost(xi, seg[0, q, j], seg[1, q, j], False, warp_penalty, jf, centre)
+                        c = _local_cost(xi, seg[0, q, j], seg[1, q, j], False, warp_penalty, jf, centre)
                         jf += 1.0
                         up = rows[r, q, j]
                         up_len = plen[r, q, j]
-                        left, left_len = cell_step(c, left, left_len, up, up_len, diag, diag_len)
+                        left, left_len = _cell_step(c, left, left_len, up, up_len, diag, diag_len)
                         rows[p, q, j] = left
                         plen[p, q, j] = left_len
                         diag = up
@@ -405,13 +405,13 @@ def banded_open_end_lanes(cs, rs, l1, s_y, t_y, n_lanes, n_matched, band, end_lo
 def banded_open_end(cs, rs, l1, s_y, t_y, n_matched, band, end_lo, end_hi):
     """One pass of :func:`banded_open_end_lanes` for one transform ``(s_y, t_y)``, allocating its buffers
     (for tests and one-off use; the search preallocates). Returns a :class:`PassResult`."""
-    work = make_work_nb(1, rs.shape[0])
+    work = _make_work_nb(1, rs.shape[0])
     return banded_open_end_lanes(cs, rs, l1, np.full(1, s_y), np.full(1, t_y), 1, n_matched, band, end_lo, end_hi,
                                  np.inf, work)
 
 
 @nb.njit(cache=True, nogil=True)
-def make_work_nb(n_lanes, m_cols):
+def _make_work_nb(n_lanes, m_cols):
     """:func:`make_work` inside compiled code."""
     return Work(np.empty((2, n_lanes, m_cols)), np.empty((2, n_lanes, m_cols), dtype=np.int64),
                 np.empty((2, n_lanes, m_cols)), np.empty((n_lanes, 4)))

@@ -227,7 +227,7 @@ def _make_simd_rows(width):
             off_k = builder.mul(k, step)
             lo_j = builder.load(_vec(builder, seg_p, builder.add(o0, off_k), vd), align=8)
             hi_j = builder.load(_vec(builder, seg_p, builder.add(shi0, off_k), vd), align=8)
-            # local_cost: max(max(lo_j - xi, xi - hi_j), 0.0), squared when sq, plus the soft band's penalty
+            # dtw._local_cost: max(max(lo_j - xi, xi - hi_j), 0.0), squared when sq, plus the soft band's penalty
             c = vmax(vmax(builder.fsub(lo_j, xi_s), builder.fsub(xi_s, hi_j)), zero_d)
             c = builder.fmul(c, builder.select(sq_s, c, one_d))
             dist = builder.fsub(builder.call(fabs, [builder.fsub(jf, centre)]), half_d)
@@ -236,7 +236,7 @@ def _make_simd_rows(width):
             # off the serial chain (+inf + min(t, left) is +inf: the predecessors are >= 0 or +inf)
             inb = builder.and_(builder.fcmp_ordered(">=", jf, lo_f), builder.fcmp_ordered("<=", jf, hi_f))
             c = builder.select(inb, c, inf_d)
-            # cell_step: up and diagonal combined first, the plain recursion's ties
+            # dtw._cell_step: up and diagonal combined first, the plain recursion's ties
             cur_o = builder.add(cur0, off_k)
             prev_o = builder.add(prev0, off_k)
             up = builder.load(_vec(builder, rows_p, prev_o, vd), align=8)
