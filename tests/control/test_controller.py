@@ -436,3 +436,59 @@ def test_a_flag_after_the_sound_ankle_landed_arms_with_that_lift_within_armed_ti
     short = run(CrossingController(OraclePredictor(ds), ControllerConfig(trigger="flag", armed_timeout_s=0.05)),
                 w, flags)
     assert not entries(short) and not any(c.armed for c in short)
+
+
+class InputRecording(OraclePredictor):
+    def __init__(self, ds):
+        super().__init__(ds)
+        self.inputs = []
+
+    def predict(self, ankle_height_mm, pre_thigh_deg, *args, **kwargs):
+        self.inputs.append((np.array(ankle_height_mm, float), np.array(pre_thigh_deg, float)))
+        return super().predict(ankle_height_mm, pre_thigh_deg, *args, **kwargs)
+
+
+def test_the_predictor_inputs_are_the_same_when_the_sample_histories_wrap_inside_a_window(walk):
+    """The thigh and ankle histories are rings of 4096 samples (27 s at 150 Hz). Standing before the walk, as
+    long as puts the rings' wrap in the middle of the first crossing's sound-ankle lift: that crossing's ankle
+    and pre-angle windows (read across the wrap) are the walk's own, as without the standing."""
+    w, truths, ds = walk
+    tr = truths[0]
+    i_mid = int(np.searchsorted(w["t_s"], 0.5 * (tr["ankle_start_t_s"] + tr["ankle_end_t_s"])))
+    n_stand = 4096 - i_mid
+    stand = {k: np.full(n_stand, v[0]) for k, v in w.items()}
+    stand["t_s"] = np.arange(n_stand) / 150.0
+    shifted = {k: np.concatenate([stand[k], v + n_stand / 150.0 if k == "t_s" else v]) for k, v in w.items()}
+    inputs = []
+    for ww in (w, shifted):
+        pred = InputRecording(ds)
+        cmds = run(CrossingController(pred, ControllerConfig()), ww)
+        assert len(entries(cmds)) == N_TRIALS
+        inputs.append(pred.inputs)
+    for (a1, p1), (a2, p2) in zip(*inputs, strict=True):
+        np.testing.assert_allclose(a2, a1, atol=1e-6)
+        np.testing.assert_allclose(p2, p1, atol=1e-6)
+
+
+def test_a_thigh_dropout_over_the_pre_angle_window_refuses_the_prediction_not_a_made_up_window(walk):
+    """No thigh samples (NaN values, the clock running) from 0.5 s to 0.03 s before a crossing's onset: the
+    pre-angle window (0.144 s before the onset) would be one sample held flat; the entry refuses it (a fault
+    naming the window), and the other crossings are entered."""
+    w, truths, ds = walk
+    tr = truths[0]
+    cmds = run(CrossingController(OraclePredictor(ds), ControllerConfig(max_invalid_s=1.0)), w,
+               nan_at=(tr["onset_t_s"] - 0.5, tr["onset_t_s"] - 0.03))
+    faults = [c for c in cmds if c.state == "fault"]
+    assert faults and tr["onset_t_s"] <= faults[0].t_s <= tr["end_t_s"]
+    assert "pre-angle window" in faults[0].reason and "too few samples" in faults[0].reason
+    assert [e for e in entries(cmds) if e.t_s < truths[1]["start_t_s"]] == []
+    assert len(entries(cmds)) == N_TRIALS - 1
+
+
+def test_a_command_built_with_only_its_required_fields_reports_no_match():
+    """The defaults of Command (a caller or a test double building one) are the no-match state the controller
+    reports outside a crossing."""
+    from obstacle_phase.control.controller import Command
+
+    c = Command(0.0, "stance", 5.0, 0.0, True)
+    assert match_of(c) == NO_MATCH and c.crossing_index == -1 and not c.entered and not c.armed

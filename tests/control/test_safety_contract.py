@@ -453,3 +453,26 @@ def test_a_glitched_measured_knee_is_never_the_predictions_onset_knee(walk, glit
     for k, tr in zip(pred2.onset_knees, truths, strict=True):
         near = np.abs(w["t_s"] - tr["onset_t_s"]) < 0.2
         assert w["knee_deg"][near].min() - 1e-9 <= k <= w["knee_deg"][near].max() + 1e-9
+
+
+class ReshapedPredictor(OraclePredictor):
+    def __init__(self, ds, reshape):
+        super().__init__(ds)
+        self.reshape = reshape
+
+    def predict(self, *args, **kwargs):
+        return self.reshape(*super().predict(*args, **kwargs))
+
+
+@pytest.mark.parametrize("reshape", [lambda th, kn: (th, kn[:10]), lambda th, kn: (th[:60], kn[:60]),
+                                     lambda th, kn: (th[:, None], kn[:, None])],
+                         ids=["knee_shorter", "both_shorter_than_declared", "columns"])
+def test_a_prediction_whose_curves_are_not_of_the_declared_length_faults_with_the_reason(walk, reshape):
+    """A predictor returning a thigh of 100 points and a knee of 10 used to be taken: every crossing ran on a
+    knee reference of the wrong length (its knee peaked at 39.8 deg where the recorded crossing's is above 100)."""
+    w, _, ds, _ = walk
+    cmds = drive(CrossingController(ReshapedPredictor(ds, reshape), ControllerConfig()), clean_samples(w))
+    assert not any(c.entered for c in cmds)
+    faults = [c for c in cmds if c.state == "fault"]
+    assert faults and all("predictor refused its inputs: the prediction's thigh" in c.reason for c in faults)
+    assert sum(1 for a, b in zip(cmds, cmds[1:]) if a.state != "fault" and b.state == "fault") == N_TRIALS

@@ -204,6 +204,9 @@ class CrossingController:
         self._thigh_trigger = "thigh" in triggers
         self.ankle_length = int(predictor.shapes.ankle_length)
         self.pre_length = int(predictor.shapes.pre_length)
+        #: the prediction's length, when the predictor declares it (``shapes.out_length``): checked at each entry
+        out_length = getattr(predictor.shapes, "out_length", None)
+        self.out_length = None if out_length is None else int(out_length)
         # what every step reads, as floats once (the config is read at construction: a changed config needs a
         # new controller)
         self._stance_knee = float(c.stance_knee_deg)
@@ -577,6 +580,10 @@ class CrossingController:
             thigh_ref, knee_ref = self.predictor.predict(ankle, pre, float(c.leg_length_mm), onset_knee_deg=knee0)
             thigh_ref = np.asarray(thigh_ref, float)
             knee_ref = np.asarray(knee_ref, float)
+            if not (thigh_ref.ndim == 1 and thigh_ref.shape == knee_ref.shape and thigh_ref.size >= 2
+                    and self.out_length in (None, thigh_ref.size)):
+                raise ValueError(f"the prediction's thigh {thigh_ref.shape} and knee {knee_ref.shape} are not two "
+                                 f"curves of {self.out_length or 'one'} points")
             if not (np.all(np.isfinite(thigh_ref)) and np.all(np.isfinite(knee_ref))):
                 raise ValueError("the prediction holds non-finite values")
         except Exception as exc:  # noqa: BLE001 - DataError from the input checks, or anything the model raises
