@@ -219,11 +219,9 @@ def test_events_agree_with_the_generator_within_two_frames(tmp_path_factory):
         assert set(g["split"]) == {"train", "test"}
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="with the coupled crossing swings (synth.coupling) the ankle window of 1 of the 12 test "
-                          "trials ends 68 ms before the lead landing (the others 9-20 ms after it; bound 4 frames = "
-                          "33 ms): the lead malleolus dips below its standing height before the landing again")
 def test_ankle_window_ends_at_the_lead_landing(tmp_path_factory):
+    # holds again with the clearance solve on by default (synth.solve): with the coupled drawn curves 1 of the 12
+    # test trials' window ended 68 ms early (the lead malleolus dipping below its standing height)
     from test_kinematics import synthetic_data
 
     paths = synthetic_data(tmp_path_factory)

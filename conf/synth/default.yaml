@@ -372,9 +372,9 @@ support_transfer_share_of_swing: 0.3
 # time step of the internal simulation grid (markers and IMU are sampled from it)
 sim_dt_s: 0.001
 solve:
-  # solve each crossing swing for clearance (refusing a trial it cannot clear); off: the drawn curves on the
-  # planned pelvis, whose feet may pass through the obstacle
-  enabled: false
+  # solve each crossing swing for clearance (refusing a trial it cannot clear, which is drawn again); off: the
+  # drawn curves on the planned pelvis, whose feet pass through the obstacle in most trials
+  enabled: true
   # the toe passes at least this far above the obstacle's top (a hard constraint); the drawn clearance is the
   # target, its shortfall charged by clearance_cost_deg2
   toe_clearance_min_mm: 20.0
@@ -413,6 +413,10 @@ solve:
   # a trial whose crossing the solve cannot clear is refused and drawn again (its own seed keys) up to this
   # many times
   max_redraws: 5
+  # a solution that changes the curves by more than this (mean squared change of hip and knee plus the charged
+  # parts, deg^2; 400 = 20 deg RMS) is refused: the crossing is no longer the drawn real one (the next lead
+  # placement is tried, then the trial drawn again)
+  max_cost_deg2: 400.0
   # a start whose solution costs less than this ends the search over starts, deg^2
   good_enough_cost_deg2: 25.0
   # iterations of each SLSQP start

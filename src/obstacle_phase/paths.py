@@ -23,6 +23,7 @@ RESULTS = "results"
 SYNTH_DIR = f"{RESULTS}/raw"
 SYNTH_MANIFEST = f"{SYNTH_DIR}/manifest.csv"
 SYNTH_SUBJECTS = f"{SYNTH_DIR}/subjects.csv"
+SYNTH_SIDE_VIEW = f"{SYNTH_DIR}/side_view.npz"
 RAW_INDEX_MANIFEST = f"{RESULTS}/raw_index/manifest.csv"
 #: the copy of ``<data.raw_dir>/subjects.csv`` that ``index_raw`` writes beside its manifest
 RAW_INDEX_SUBJECTS = f"{RESULTS}/raw_index/subjects.csv"
@@ -115,6 +116,7 @@ GA_HISTORY_PDF = f"{FIGURES}/ga_history.pdf"
 XU_ROOT = "data/external/xu2025-cross-obstacle"
 REALISM_CSV = f"{TABLES}/realism.csv"
 REALISM_FIG = f"{FIGURES}/realism.png"
+CROSSING_SIDE_VIEW_FIG = f"{FIGURES}/crossing_side_view.png"
 
 
 # real crossings: the public datasets under data/external/<name>/

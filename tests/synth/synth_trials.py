@@ -3,12 +3,10 @@
 several were collected in one run)."""
 
 from obstacle_phase.config import DataConfig
-from obstacle_phase.rng import stage_rng
-from obstacle_phase.synth import generate_trial
-from obstacle_phase.synth.dataset import trial_name
+from obstacle_phase.synth.dataset import clearing_trial, trial_name
 
 
 def make_trials(cfg, seed=0, subjects=None):
+    """The trials the dataset writes (a draw the clearance solve refuses: drawn again, as there)."""
     subjects = subjects or DataConfig().subjects
-    return [generate_trial(s, trial_name(i), cfg, stage_rng(seed, "synth", s.id, i))
-            for s in subjects for i in range(cfg.trials_per_subject)]
+    return [clearing_trial(s, trial_name(i), i, cfg, seed) for s in subjects for i in range(cfg.trials_per_subject)]

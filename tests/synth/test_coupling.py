@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from obstacle_phase.config import DataConfig
-from obstacle_phase.synth.config import CouplingConfig, SynthConfig
+from obstacle_phase.synth.config import CouplingConfig, SolveConfig, SynthConfig
 from obstacle_phase.synth.coupling import PAIRS, coupling_rows, synthetic_pairs, within_correlations
 from obstacle_phase.synth.generator import _coupled_z
 
@@ -48,10 +48,12 @@ def test_within_recording_correlations_remove_what_differs_between_recordings():
 
 @pytest.fixture(scope="module")
 def synth_peaks():
+    # the coupling of the drawn gains, on the drawn curves (the solve off: 60 solved trials would cost ~2 min
+    # of CPU; the solved data's coupling is measured by the realism rows)
     subjects = DataConfig().subjects
-    return (synthetic_pairs(SynthConfig(), subjects, 0, 30),
-            synthetic_pairs(dataclasses.replace(SynthConfig(), coupling=CouplingConfig(0.0, 0.0, 0.0)), subjects,
-                            0, 30))
+    drawn = SynthConfig(solve=SolveConfig(enabled=False))
+    return (synthetic_pairs(drawn, subjects, 0, 30),
+            synthetic_pairs(dataclasses.replace(drawn, coupling=CouplingConfig(0.0, 0.0, 0.0)), subjects, 0, 30))
 
 
 def test_the_default_coupling_ties_the_trailing_knee_to_the_lead_swing_and_none_leaves_it_free(synth_peaks):

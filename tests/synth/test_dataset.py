@@ -42,9 +42,10 @@ def test_dataset_files_and_manifest_follow_the_contract(tmp_path, monkeypatch):
         assert np.array_equal(truth["t_s"].to_numpy(), rec.markers.t_s)
 
 
-def test_a_trial_does_not_depend_on_how_many_trials_are_written(tmp_path):
+def test_a_trial_does_not_depend_on_how_many_trials_are_written_nor_on_the_workers(tmp_path):
+    # the small set is drawn by two worker processes, the large one by one: the same bytes
     small = write_synthetic_dataset(tmp_path / "two", dataclasses.replace(SynthConfig(), trials_per_subject=2),
-                                    SUBJECTS[:1], seed=5)
+                                    SUBJECTS[:1], seed=5, workers=2)
     large = write_synthetic_dataset(tmp_path / "three", dataclasses.replace(SynthConfig(), trials_per_subject=3),
                                     SUBJECTS[:1], seed=5)
     for i in range(2):

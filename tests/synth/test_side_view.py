@@ -10,7 +10,7 @@ from obstacle_phase.synth.side_view import plot_side_view, side_view_paths
 
 
 def test_paths_are_in_the_obstacle_frame_and_flag_a_foot_inside_the_box(tmp_path):
-    cfg = dataclasses.replace(SynthConfig(), trials_per_subject=2)
+    cfg = dataclasses.replace(SynthConfig(), trials_per_subject=2, solve=SolveConfig(enabled=False))
     paths = side_view_paths(cfg, DataConfig().subjects[1:], seed=0)
     assert [p["role"] for p in paths] == ["leading", "trailing"] * 2
     for p in paths:

@@ -14,6 +14,7 @@ from obstacle_phase.synth.config import SolveConfig, SynthConfig
 from obstacle_phase.synth.swing_solve import ClearanceError
 
 SOLVE = SynthConfig(solve=SolveConfig(enabled=True))
+DRAWN = SynthConfig(solve=SolveConfig(enabled=False))
 SUBJECT_A, SUBJECT_B = DataConfig().subjects[:2]
 
 
@@ -35,7 +36,7 @@ def test_a_solved_crossing_keeps_both_feet_outside_the_obstacle_with_the_drawn_c
         assert p[f"{role}_toe_clearance_mm"] >= p[f"{role}_clearance_target_mm"] - 20.0
         assert p[f"{role}_foot_box_distance_mm"] >= 0.0
     # the drawn curves on the planned pelvis do not clear this trial: the solve is what carries the feet over
-    drawn = _trial(SUBJECT_B, 1, SynthConfig()).params
+    drawn = _trial(SUBJECT_B, 1, DRAWN).params
     assert min(drawn["trail_toe_clearance_mm"] - drawn["trail_clearance_target_mm"],
                drawn["lead_toe_clearance_mm"] - drawn["lead_clearance_target_mm"]) < -tol
 
@@ -54,6 +55,10 @@ def test_same_seed_gives_the_same_bytes_with_the_solve(solved):
                  (solved.recording.markers.xyz_mm, again.recording.markers.xyz_mm),
                  (solved.recording.imu.free_acc_mps2, again.recording.imu.free_acc_mps2)):
         assert np.ascontiguousarray(x).tobytes() == np.ascontiguousarray(y).tobytes()
+
+
+def test_the_solve_is_on_by_default():
+    assert SynthConfig().solve.enabled
 
 
 REFUSED = 2  # A/trial_003: no lead placement tried lets its trailing foot clear
@@ -82,7 +87,18 @@ def test_a_crossing_the_solve_cannot_clear_is_refused_in_one_line_and_never_writ
 
 
 def test_with_the_solve_off_the_drawn_curves_are_kept_and_the_foot_measured():
-    tr = _trial(SUBJECT_B, 1, SynthConfig())
+    tr = _trial(SUBJECT_B, 1, DRAWN)
     s = tr.kinematics["summary"]
     assert not any(k.startswith("solve_") for k in s["trail"])
     assert np.isfinite(tr.params["trail_foot_box_distance_mm"])
+
+
+def test_a_solution_far_from_the_drawn_curves_is_refused_naming_its_cost():
+    # B/trial_002 clears near its drawn curves (cost < 100 deg^2, the test above); with a cap below that every
+    # placement's solution is refused in one line naming the cost and the cap
+    capped = dataclasses.replace(SOLVE, solve=dataclasses.replace(SOLVE.solve, max_cost_deg2=0.01))
+    with pytest.raises(ClearanceError) as err:
+        _trial(SUBJECT_B, 1, capped)
+    msg = str(err.value)
+    assert "\n" not in msg and msg.startswith("B/trial_002: synth: the ")
+    assert "cannot clear the obstacle (height" in msg and "(at most 0)" in msg and "deg^2" in msg

@@ -18,6 +18,7 @@ REPORT = ROOT / "workflow" / "report"
 
 #: report caption file -> the figure module whose CAPTION it holds (every figure a rule marks for the report)
 FIGURE_CAPTIONS = {
+    "crossing_side_view.rst": "crossing_side_view",
     "fig3.rst": "fig3",
     "fig5.rst": "fig5",
     "fig6.rst": "fig6",

@@ -57,7 +57,7 @@ READERS = {
     "awinda.zupt_window_s=0.2": {"awinda_data", "awinda_ga", "awinda_train", "awinda_eval"},
     "awinda.ga_population=4": {"awinda_ga"},
     "awinda.noise_seeds=1": {"awinda_eval"},
-    "plot.dpi=99": PLOT_RULES | {"real_fig", "realism"},
+    "plot.dpi=99": PLOT_RULES | {"real_fig", "realism", "crossing_side_view"},
     "seed=1": {"synthesize", "segment", "ga_search", "train", "noise_chunk", "noise_inset", "real_chunk", "realism",
                "awinda_ga", "awinda_train", "awinda_eval"},
 }

@@ -9,12 +9,16 @@ rule synthesize:
     output:
         manifest=P.SYNTH_MANIFEST,
         subjects=P.SYNTH_SUBJECTS,
+        # the crossing swings' foot paths over the obstacle, for the side-view figure (rule crossing_side_view)
+        side_view=P.SYNTH_SIDE_VIEW,
     log:
         log_path("synthesize"),
     benchmark:
         bench_path("synthesize")
     conda:
         ENV
+    # the clearance solve costs 1-2 s of CPU per trial: the trials are drawn in two processes (same bytes)
+    threads: 2
     resources:
         mem_mb=1000,
         runtime=10,

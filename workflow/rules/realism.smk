@@ -43,9 +43,11 @@ if XU_WORKBOOKS:
             bench_path("realism")
         conda:
             ENV
+        # the clearance solve costs 1-2 s of CPU per trial: the synthetic trials are drawn in two processes
+        threads: 2
         resources:
             mem_mb=1500,
-            runtime=10,
+            runtime=30,
         params:
             **stage(
                 "synth",
@@ -59,3 +61,35 @@ if XU_WORKBOOKS:
             "../scripts/realism.py"
 
     ALL_TARGETS.extend([P.REALISM_CSV, P.REALISM_FIG])
+
+
+# The crossing side view: every default synthetic trial's foot paths over its obstacle (written by rule
+# synthesize), the Kiel crossing beside when that dataset is present. Built with the synthetic data only.
+if CFG.data.source == "synthetic":
+
+    rule crossing_side_view:
+        input:
+            paths=P.SYNTH_SIDE_VIEW,
+            # the Kiel recording's OMC files, when present (none on a fresh clone)
+            kiel=P.external_files(P.KIEL_ROOT, P.KIEL_OMC_GLOB),
+        output:
+            png=report(
+                P.CROSSING_SIDE_VIEW_FIG,
+                caption="../report/crossing_side_view.rst",
+                category="Figures",
+            ),
+        log:
+            log_path("crossing_side_view"),
+        benchmark:
+            bench_path("crossing_side_view")
+        conda:
+            ENV
+        resources:
+            mem_mb=1000,
+            runtime=5,
+        params:
+            **stage("plot"),
+        script:
+            "../scripts/crossing_side_view.py"
+
+    ALL_TARGETS.append(P.CROSSING_SIDE_VIEW_FIG)

@@ -18,6 +18,8 @@ def main(run):
         progress=run.progress,
         manifest_out=Path(run.output.manifest),
         subjects_out=Path(run.output.subjects),
+        workers=run.threads,
+        side_view_out=Path(run.output.side_view),
     )
 
 

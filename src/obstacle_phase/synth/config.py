@@ -20,8 +20,9 @@ class SolveConfig:
     costs of its free parts and their bounds. Every value here is a modelling choice."""
 
     enabled: bool = param(
-        False, doc="solve each crossing swing for clearance (refusing a trial it cannot clear); off: the drawn "
-                   "curves on the planned pelvis, whose feet may pass through the obstacle")
+        True, doc="solve each crossing swing for clearance (refusing a trial it cannot clear, which is drawn "
+                  "again); off: the drawn curves on the planned pelvis, whose feet pass through the obstacle in "
+                  "most trials")
     toe_clearance_min_mm: float = param(
         20.0, ge=0.0, le=1000.0,
         doc="the toe passes at least this far above the obstacle's top (a hard constraint); the drawn "
@@ -69,6 +70,11 @@ class SolveConfig:
         5, ge=0, le=100,
         doc="a trial whose crossing the solve cannot clear is refused and drawn again (its own seed keys) up "
             "to this many times")
+    max_cost_deg2: float = param(
+        400.0, gt=0.0, le=1e6,
+        doc="a solution that changes the curves by more than this (mean squared change of hip and knee plus the "
+            "charged parts, deg^2; 400 = 20 deg RMS) is refused: the crossing is no longer the drawn real one "
+            "(the next lead placement is tried, then the trial drawn again)")
     good_enough_cost_deg2: float = param(
         25.0, ge=0.0, le=1e6,
         doc="a start whose solution costs less than this ends the search over starts, deg^2")

@@ -43,26 +43,30 @@ def real_pairs(root, awinda_cfg) -> pd.DataFrame:
     return pd.concat(tables, ignore_index=True)
 
 
-def synthetic_pairs(cfg, subjects: Sequence, seed: int, n_per_subject: int) -> pd.DataFrame:
+def _pair_peaks(job) -> dict:
+    """One trial's crossing peaks (a worker's job of :func:`synthetic_pairs`)."""
+    from obstacle_phase.synth.draws import clearing_sim
+
+    s, cfg, seed, i = job
+    return peaks_of(clearing_sim(s, cfg, seed, "synth", str(s.id), i))
+
+
+def peaks_of(sim: dict) -> dict:
+    """One trial's crossing peaks (:data:`PEAKS`, ``obstacle_height_mm``) from its kinematics."""
+    sm = sim["summary"]
+    return {"obstacle_height_mm": sim["plan"]["height"],
+            "lead_thigh_peak_deg": sm["lead"]["peak_thigh_deg"], "lead_knee_peak_deg": sm["lead"]["peak_knee_deg"],
+            "thigh_peak_deg": sm["trail"]["peak_thigh_deg"], "knee_peak_deg": sm["trail"]["peak_knee_deg"]}
+
+
+def synthetic_pairs(cfg, subjects: Sequence, seed: int, n_per_subject: int, workers: int = 1) -> pd.DataFrame:
     """The crossing swings' peaks of ``n_per_subject`` synthetic trials per subject (:data:`PEAKS`,
-    ``obstacle_height_mm``); drawn as the dataset draws them (``stage_rng(seed, "synth", subject, index)``)."""
-    import dataclasses
+    ``obstacle_height_mm``); drawn as the dataset draws them (``stage_rng(seed, "synth", subject, index)``, the
+    clearance solve as configured, a refused draw drawn again), in ``workers`` processes."""
+    from obstacle_phase.synth.draws import map_draws
 
-    from obstacle_phase.rng import stage_rng
-    from obstacle_phase.synth.generator import simulate
-
-    cfg = dataclasses.replace(cfg, solve=dataclasses.replace(cfg.solve, enabled=False))
-    rows = []
-    for s in subjects:
-        for i in range(n_per_subject):
-            sim = simulate(s, cfg, stage_rng(seed, "synth", str(s.id), i))
-            sm = sim["summary"]
-            rows.append({"obstacle_height_mm": sim["plan"]["height"],
-                         "lead_thigh_peak_deg": sm["lead"]["peak_thigh_deg"],
-                         "lead_knee_peak_deg": sm["lead"]["peak_knee_deg"],
-                         "thigh_peak_deg": sm["trail"]["peak_thigh_deg"],
-                         "knee_peak_deg": sm["trail"]["peak_knee_deg"]})
-    return pd.DataFrame(rows)
+    jobs = [(s, cfg, seed, i) for s in subjects for i in range(n_per_subject)]
+    return pd.DataFrame(map_draws(_pair_peaks, jobs, workers))
 
 
 def within_correlations(peaks: pd.DataFrame, by: str) -> dict[tuple[str, str], float]:

@@ -192,8 +192,10 @@ swing, the foot pitch at toe-off, the young-adult clearance share, the support-t
 double support after the lead landing, the lead landing floor, the mounting misalignment and the gyro
 random-walk drift, the trailing clearance-per-distance magnitude.
 
-Known limits (measured over the default 48 trials with ``obstacle_phase.synth.validation.synthetic_crossing_measures``;
-see the tests, the realism table and docs/notes/realism.md, "Toe clearance"). Both crossing swings follow real joint
+Known limits of the drawn curves, the clearance solve off (``synth.solve.enabled=false``; the solve is on by
+default and keeps toe, heel and malleolus of every default trial outside the obstacle: docs/synth.md), measured
+over the default 48 trials with ``obstacle_phase.synth.validation.synthetic_crossing_measures``; see the tests,
+the realism table and docs/notes/realism.md, "Toe clearance". Both crossing swings follow real joint
 curves, but the sagittal model (no hip abduction, circumduction or pelvic obliquity; the pelvis's path set by
 the placement and speed) does not carry the feet over the obstacle with them. The trailing toe passes below
 the obstacle's top while over it in 38 of the 48 trials (median -74 mm, minimum -244 mm; 36 before the Kiel
@@ -1073,7 +1075,8 @@ def _crossing_curves(ctx: _CrossingContext, timing_shift: float, thigh_offset_de
         # what makes the gain from that minimum the template's (times the drawn gain), with
         # lead_stance_rise_counted_share of that rise counted (see the config field)
         t_pk = float(np.max(ctx.thigh_knots)) - float(ctx.thigh_knots[0])
-        t_left = float(np.max(ctx.thigh_knots)) - _template_curve_deg(ctx.thigh_knots, np.array([u_off]), 1.0)[0]
+        t_left = float(np.max(ctx.thigh_knots)) - _template_curve_deg(ctx.thigh_knots, np.array([u_off]), 1.0,
+                                                                     ctx.thigh_spline)[0]
         thigh_gain = max(0.3, (sw.thigh_gain * t_pk - cfg.lead_stance_rise_counted_share * ctx.stance_rise_deg)
                          / max(t_left, 1.0))
     thigh_t = np.deg2rad(_template_curve_deg(ctx.thigh_knots, ut, thigh_gain, ctx.thigh_spline))

@@ -17,31 +17,58 @@ POINTS = ("toe", "heel", "ankle")
 ROLES = {"leading": ("lead", "R"), "trailing": ("trail", "L")}
 
 
-def side_view_paths(cfg, subjects: Sequence, seed: int) -> list[dict]:
-    """Per default trial and role: ``role``, ``trial``, ``box`` (0, length, height), ``toe``/``heel``/``ankle``
-    (N, 2) over the swing, ``inside`` (any foot point inside the box) and ``distance_mm`` (least signed
-    distance of toe, heel and malleolus to the box)."""
-    from obstacle_phase.rng import stage_rng
-    from obstacle_phase.synth.dataset import trial_name
-    from obstacle_phase.synth.generator import simulate
+def trial_paths(sim: dict, trial: str) -> list[dict]:
+    """The two crossing swings' paths of one trial's kinematics (:func:`side_view_paths`' rows)."""
     from obstacle_phase.synth.swing_solve import foot_box_distance_mm
+
+    plan, t = sim["plan"], sim["t_s"]
+    x0 = plan["x_near"]
+    box = (0.0, float(plan["x_far"] - x0), float(plan["height"]))
+    out = []
+    for role, (kind, leg) in ROLES.items():
+        sw = next(w for w in plan["swings"] if w.kind == kind)
+        on = (t >= sw.t_off_s) & (t <= sw.t_land_s)
+        d = sim["legs"][leg]
+        pts = {p: d[f"{p}_xz"][on] - np.array([x0, 0.0]) for p in POINTS}
+        dist = foot_box_distance_mm(pts["ankle"], pts["heel"], pts["toe"], box)
+        out.append({"role": role, "trial": trial, "box": box, **pts, "distance_mm": dist, "inside": bool(dist < 0.0)})
+    return out
+
+
+def side_view_paths(cfg, subjects: Sequence, seed: int) -> list[dict]:
+    """Per default trial (drawn as the dataset draws it, a refused draw drawn again) and role: ``role``,
+    ``trial``, ``box`` (0, length, height), ``toe``/``heel``/``ankle`` (N, 2) over the swing, ``inside`` (any
+    foot point inside the box) and ``distance_mm`` (least signed distance of toe, heel and malleolus to the
+    box)."""
+    from obstacle_phase.synth.dataset import trial_name
+    from obstacle_phase.synth.draws import clearing_sim
 
     out = []
     for s in subjects:
         for i in range(cfg.trials_per_subject):
-            sim = simulate(s, cfg, stage_rng(seed, "synth", str(s.id), i))
-            plan, t = sim["plan"], sim["t_s"]
-            x0 = plan["x_near"]
-            box = (0.0, plan["x_far"] - x0, plan["height"])
-            for role, (kind, leg) in ROLES.items():
-                sw = next(w for w in plan["swings"] if w.kind == kind)
-                on = (t >= sw.t_off_s) & (t <= sw.t_land_s)
-                d = sim["legs"][leg]
-                pts = {p: d[f"{p}_xz"][on] - np.array([x0, 0.0]) for p in POINTS}
-                dist = foot_box_distance_mm(pts["ankle"], pts["heel"], pts["toe"], box)
-                out.append({"role": role, "trial": f"{s.id}/{trial_name(i)}", "box": box, **pts,
-                            "distance_mm": dist, "inside": bool(dist < 0.0)})
+            out += trial_paths(clearing_sim(s, cfg, seed, "synth", str(s.id), i), f"{s.id}/{trial_name(i)}")
     return out
+
+
+def save_paths(paths: list[dict], npz: Path) -> None:
+    """Write :func:`side_view_paths`' rows to ``npz`` (read back by :func:`load_paths`)."""
+    arrays = {"role": np.array([p["role"] for p in paths]), "trial": np.array([p["trial"] for p in paths]),
+              "box": np.array([p["box"] for p in paths], float).reshape(-1, 3),
+              "distance_mm": np.array([p["distance_mm"] for p in paths], float)}
+    for k, p in enumerate(paths):
+        arrays.update({f"{q}_{k}": np.asarray(p[q], float) for q in POINTS})
+    npz = Path(npz)
+    npz.parent.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(npz, **arrays)
+
+
+def load_paths(npz) -> list[dict]:
+    """The rows :func:`save_paths` wrote."""
+    with np.load(npz) as z:
+        return [{"role": str(role), "trial": str(trial), "box": tuple(float(v) for v in box),
+                 **{q: z[f"{q}_{k}"] for q in POINTS}, "distance_mm": float(dist), "inside": bool(dist < 0.0)}
+                for k, (role, trial, box, dist) in enumerate(zip(z["role"], z["trial"], z["box"], z["distance_mm"],
+                                                                 strict=True))]
 
 
 def kiel_paths(motion_tsv) -> list[dict]:
@@ -71,8 +98,8 @@ def kiel_paths(motion_tsv) -> list[dict]:
     return out
 
 
-def plot_side_view(paths: list[dict], kiel: list[dict], png: Path) -> str:
-    """Draw the paths (module docstring) into ``png``; returns the caption."""
+def draw_side_view(paths: list[dict], kiel: list[dict]):
+    """The figure of the paths (module docstring), not saved."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -106,11 +133,24 @@ def plot_side_view(paths: list[dict], kiel: list[dict], png: Path) -> str:
                 Rectangle((0, 0), 1, 1, fill=False, ec="0.5", label="obstacle (side view)")]
     fig.legend(handles=handles, loc="lower center", ncol=5, fontsize=8, frameon=False)
     fig.tight_layout(rect=(0, 0.05, 1, 1))
+    return fig
+
+
+def side_view_facts(paths: list[dict], kiel: list[dict]) -> str:
+    """The figure's facts: how many swings, how many with a foot point inside, the least distance."""
+    n = sum(p["inside"] for p in paths)
+    least = min((p["distance_mm"] for p in paths), default=float("nan"))
+    return (f"{len(paths)} synthetic crossing swings, {n} with a foot point inside the box (least distance of a "
+            f"foot point to it {least:.0f} mm)" + ("; the Kiel crossing beside." if kiel else "."))
+
+
+def plot_side_view(paths: list[dict], kiel: list[dict], png: Path) -> str:
+    """Draw the paths (module docstring) into ``png``; returns the caption."""
+    import matplotlib.pyplot as plt
+
+    fig = draw_side_view(paths, kiel)
     png = Path(png)
     png.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(png, dpi=120)
     plt.close(fig)
-    n = sum(p["inside"] for p in paths)
-    return (f"Crossing side view (not a paper figure): toe, heel and malleolus paths of the {len(paths)} "
-            f"synthetic crossing swings over their obstacles, {n} with a foot point inside the box"
-            + ("; the Kiel crossing beside." if kiel else "."))
+    return "Crossing side view (not a paper figure): " + side_view_facts(paths, kiel)

@@ -143,6 +143,11 @@ def solve_crossing(ctx, sw, cfg):
             f"synth: the {sw.kind} foot cannot clear the obstacle (height {box[2]:.0f} mm, "
             f"{box[0]:.0f}-{box[1]:.0f} mm along the walk): no curves within the solve's bounds keep toe, "
             f"heel and malleolus outside it with the toe {sc.toe_clearance_min_mm:.0f} mm above it")
+    if ev(best)[0] > sc.max_cost_deg2:
+        raise ClearanceError(
+            f"synth: the {sw.kind} foot cannot clear the obstacle (height {box[2]:.0f} mm, "
+            f"{box[0]:.0f}-{box[1]:.0f} mm along the walk) near the drawn curves: the least change that clears "
+            f"costs {ev(best)[0]:.0f} deg^2 (at most {sc.max_cost_deg2:.0f})")
     p = _parts(best)
     shift = float(np.clip(sw.timing_shift + p.timing_shift_change, -0.2, 0.2))
     full = _crossing_curves(ctx, shift, p.thigh_offset_deg, p.knee_offset_deg, p.tilt_scale,

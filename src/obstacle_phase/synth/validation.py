@@ -35,7 +35,6 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 import pandas as pd
 
-from obstacle_phase.rng import stage_rng
 from obstacle_phase.synth.config import SynthConfig
 
 SWING_POINTS = 101
@@ -90,35 +89,44 @@ def _segment(t: np.ndarray, thigh: np.ndarray, knee: np.ndarray, t_from: float, 
     return t0, float(t[i1])
 
 
+def _swing_curves(job) -> dict:
+    """One noise-free trial's trailing and leading target segments (a worker's job of :func:`synthetic_swings`)."""
+    from obstacle_phase.synth.draws import clearing_sim
+
+    subject, cfg, seed, height_mm, i = job
+    sim = clearing_sim(subject, cfg, seed, "realism", subject.id, height_mm, i)
+    t = sim["t_s"]
+    swings = {s.kind: s for s in sim["plan"]["swings"]}
+    out = {}
+    for role, leg, kind, t_from in (("trailing", "L", "trail", swings["lead"].t_land_s),
+                                    ("leading", "R", "lead", swings["approach"].t_land_s)):
+        # Xu's hip angle is relative to the pelvis: the model's is its thigh angle less the pelvic tilt
+        th = np.rad2deg(sim["legs"][leg]["theta"] - sim.get("pelvic_tilt_rad", 0.0))
+        ka = np.rad2deg(sim["legs"][leg]["kappa"])
+        summ = sim["summary"][kind]
+        t0, t1 = _segment(t, th, ka, t_from, summ["t_thigh_peak_s"], summ["t_knee_peak_s"])
+        i0, i1 = t0 / cfg.sim_dt_s, t1 / cfg.sim_dt_s
+        out[role] = (resample_swing(th, i0, i1), resample_swing(ka, i0, i1))
+    return out
+
+
 def synthetic_swings(cfg: SynthConfig, subjects: Sequence, height_mm: float, n_per_subject: int,
-                     seed: int) -> dict:
+                     seed: int, workers: int = 1) -> dict:
     """Noise-free synthetic swings at one obstacle height: ``{role: {"thigh": (n, 101), "knee": (n, 101)}}``.
 
     Trailing = the left (trailing) leg's target segment as the workflow segments it; leading = the same
     definition on the right leg around its crossing swing. Trial ``i`` of subject ``s`` draws from
-    ``stage_rng(seed, "realism", s.id, height_mm, i)``.
+    ``stage_rng(seed, "realism", s.id, height_mm, i)`` (a draw the clearance solve refuses: drawn again,
+    :func:`obstacle_phase.synth.draws.clearing_draw`); ``workers`` processes draw them (the same curves).
     """
-    from obstacle_phase.synth.generator import simulate
+    from obstacle_phase.synth.draws import map_draws
 
     cfg = dataclasses.replace(cfg, obstacle_height_mm_min=float(height_mm),
                               obstacle_height_mm_max=float(height_mm))
-    out = {role: {"thigh": [], "knee": []} for role in ROLES}
-    for subject in subjects:
-        for i in range(n_per_subject):
-            sim = simulate(subject, cfg, stage_rng(seed, "realism", subject.id, int(height_mm), i))
-            t = sim["t_s"]
-            swings = {s.kind: s for s in sim["plan"]["swings"]}
-            for role, leg, kind, t_from in (("trailing", "L", "trail", swings["lead"].t_land_s),
-                                            ("leading", "R", "lead", swings["approach"].t_land_s)):
-                # Xu's hip angle is relative to the pelvis: the model's is its thigh angle less the pelvic tilt
-                th = np.rad2deg(sim["legs"][leg]["theta"] - sim.get("pelvic_tilt_rad", 0.0))
-                ka = np.rad2deg(sim["legs"][leg]["kappa"])
-                summ = sim["summary"][kind]
-                t0, t1 = _segment(t, th, ka, t_from, summ["t_thigh_peak_s"], summ["t_knee_peak_s"])
-                i0, i1 = t0 / cfg.sim_dt_s, t1 / cfg.sim_dt_s
-                out[role]["thigh"].append(resample_swing(th, i0, i1))
-                out[role]["knee"].append(resample_swing(ka, i0, i1))
-    return {role: {j: np.array(v) for j, v in d.items()} for role, d in out.items()}
+    jobs = [(subject, cfg, seed, int(height_mm), i) for subject in subjects for i in range(n_per_subject)]
+    done = map_draws(_swing_curves, jobs, workers)
+    return {role: {"thigh": np.array([d[role][0] for d in done]), "knee": np.array([d[role][1] for d in done])}
+            for role in ROLES}
 
 
 def _peak(curves: np.ndarray, joint: str) -> tuple[float, float]:
@@ -178,13 +186,13 @@ def subject_groups(subjects: Sequence[str]) -> dict[str, list[str]]:
 
 def realism_table(xu: pd.DataFrame, cfg: SynthConfig, subjects: Sequence, seed: int,
                   n_per_subject: int = SYNTH_TRIALS_PER_SUBJECT, heights_mm: Sequence[int] = HEIGHTS_MM,
-                  progress=None) -> tuple[pd.DataFrame, dict]:
+                  progress=None, workers: int = 1) -> tuple[pd.DataFrame, dict]:
     """The realism table (:data:`TABLE_COLUMNS`) and the curves behind it (``{height: {"real": {group: ...},
-    "synthetic": {role: ...}}}``) for the figure."""
+    "synthetic": {role: ...}}}``) for the figure (the synthetic trials drawn in ``workers`` processes)."""
     groups = {k: v for k, v in subject_groups(xu.subject.unique()).items() if v}
     rows, curves = [], {}
     for h in heights_mm:
-        synth = synthetic_swings(cfg, subjects, h, n_per_subject, seed)
+        synth = synthetic_swings(cfg, subjects, h, n_per_subject, seed, workers)
         curves[h] = {"synthetic": synth, "real": {}}
         for group, members in groups.items():
             real = real_swings(xu, h, members)
@@ -228,38 +236,48 @@ KIEL_POPULATION = ("Kiel recording (kiel2021-obstacle-bids, sub-pp003 obstacleHi
                    "synthetic trial stops one step after it (the pelvis speed ratio compares the two protocols)")
 
 
-def synthetic_timing(cfg: SynthConfig, subjects: Sequence, n_per_subject: int, seed: int) -> pd.DataFrame:
+def _timing_row(job) -> dict:
+    """One trial's row of :func:`synthetic_timing` (a worker's job)."""
+    from obstacle_phase.synth.draws import clearing_sim
+
+    subject, cfg, seed, i = job
+    return _timing_of(clearing_sim(subject, cfg, seed, "realism", "duration", subject.id, i), subject, i)
+
+
+def _timing_of(sim: dict, subject, i: int) -> dict:
+    """:func:`synthetic_timing`'s row of one trial's kinematics."""
+    t = sim["t_s"]
+    px_mps = np.gradient(sim["pelvis_xz"][:, 0], t) / 1000.0
+    swings = {s.kind: s for s in sim["plan"]["swings"]}
+    row = {"subject": str(subject.id), "trial": i}
+    for role, leg, kind, t_from in (("trailing", "L", "trail", swings["lead"].t_land_s),
+                                    ("leading", "R", "lead", swings["approach"].t_land_s)):
+        summ = sim["summary"][kind]
+        t0, t1 = _segment(t, np.rad2deg(sim["legs"][leg]["theta"]), np.rad2deg(sim["legs"][leg]["kappa"]),
+                          t_from, summ["t_thigh_peak_s"], summ["t_knee_peak_s"])
+        on = (t >= t0) & (t <= t1)
+        row[f"{role}_duration_s"] = t1 - t0
+        row[f"{role}_pelvis_speed_mps"] = float(px_mps[on].mean())
+        # the foot's own events: it leaves at t_off, lands flat at t_land (the model has no heel strike)
+        row[f"{role}_airborne_s"] = swings[kind].t_land_s - swings[kind].t_off_s
+        for event, t_e in (("toe_off", swings[kind].t_off_s), ("landing", swings[kind].t_land_s)):
+            row[f"{role}_knee_{event}_deg"] = float(np.rad2deg(np.interp(t_e, t, sim["legs"][leg]["kappa"])))
+    row["double_support_s"] = swings["trail"].t_off_s - swings["lead"].t_land_s
+    return row
+
+
+def synthetic_timing(cfg: SynthConfig, subjects: Sequence, n_per_subject: int, seed: int,
+                     workers: int = 1) -> pd.DataFrame:
     """Synthetic swing timing, one row per trial: ``{trailing,leading}_duration_s`` (target segment: thigh
     minimum to knee minimum, s), ``{trailing,leading}_pelvis_speed_mps`` (mean forward pelvis speed over
     that segment), ``{trailing,leading}_airborne_s`` (the foot's toe-off to its landing),
     ``{trailing,leading}_knee_{toe_off,landing}_deg`` and ``double_support_s`` (lead landing to trailing
     toe-off), obstacle heights drawn as configured. Trial ``i`` of subject ``s`` draws from
-    ``stage_rng(seed, "realism", "duration", s.id, i)``."""
-    from obstacle_phase.synth.generator import simulate
+    ``stage_rng(seed, "realism", "duration", s.id, i)`` (a refused draw drawn again), in ``workers`` processes."""
+    from obstacle_phase.synth.draws import map_draws
 
-    rows = []
-    for subject in subjects:
-        for i in range(n_per_subject):
-            sim = simulate(subject, cfg, stage_rng(seed, "realism", "duration", subject.id, i))
-            t = sim["t_s"]
-            px_mps = np.gradient(sim["pelvis_xz"][:, 0], t) / 1000.0
-            swings = {s.kind: s for s in sim["plan"]["swings"]}
-            row = {"subject": str(subject.id), "trial": i}
-            for role, leg, kind, t_from in (("trailing", "L", "trail", swings["lead"].t_land_s),
-                                            ("leading", "R", "lead", swings["approach"].t_land_s)):
-                summ = sim["summary"][kind]
-                t0, t1 = _segment(t, np.rad2deg(sim["legs"][leg]["theta"]), np.rad2deg(sim["legs"][leg]["kappa"]),
-                                  t_from, summ["t_thigh_peak_s"], summ["t_knee_peak_s"])
-                on = (t >= t0) & (t <= t1)
-                row[f"{role}_duration_s"] = t1 - t0
-                row[f"{role}_pelvis_speed_mps"] = float(px_mps[on].mean())
-                # the foot's own events: it leaves at t_off, lands flat at t_land (the model has no heel strike)
-                row[f"{role}_airborne_s"] = swings[kind].t_land_s - swings[kind].t_off_s
-                for event, t_e in (("toe_off", swings[kind].t_off_s), ("landing", swings[kind].t_land_s)):
-                    row[f"{role}_knee_{event}_deg"] = float(np.rad2deg(np.interp(t_e, t, sim["legs"][leg]["kappa"])))
-            row["double_support_s"] = swings["trail"].t_off_s - swings["lead"].t_land_s
-            rows.append(row)
-    return pd.DataFrame(rows)
+    jobs = [(subject, cfg, seed, i) for subject in subjects for i in range(n_per_subject)]
+    return pd.DataFrame(map_draws(_timing_row, jobs, workers))
 
 
 def awinda_durations(angles: pd.DataFrame, real_cfg) -> np.ndarray:
@@ -491,30 +509,67 @@ def kiel_measures(motion_tsv, config=None, floor_slope_mm_per_mm: float | None =
     return crossing_measures(k["t_s"], legs, k["pelvis_xz"], box, k["pelvic_tilt_deg"])
 
 
-def synthetic_crossing_measures(cfg: SynthConfig, subjects: Sequence, seed: int,
-                                n_per_subject: int | None = None) -> list[dict]:
-    """:func:`crossing_measures` of the default synthetic trials (trial ``i`` of subject ``s``: the kinematics
-    of ``stage_rng(seed, "synth", s.id, i)``, as the data stage draws them), one dict per trial; the pelvis is
-    the model's iliac-crest point, the foot its sole's toe tip and its malleolus."""
-    from obstacle_phase.synth.generator import simulate
+def _crossing_measure(job) -> dict:
+    """One default trial's :func:`crossing_measures` (a worker's job of :func:`synthetic_crossing_measures`)."""
+    from obstacle_phase.synth.draws import clearing_sim
 
-    out = []
-    for subject in subjects:
-        for i in range(cfg.trials_per_subject if n_per_subject is None else n_per_subject):
-            sim = simulate(subject, cfg, stage_rng(seed, "synth", subject.id, i))
-            plan = sim["plan"]
-            legs = {}
-            swings = {s.kind: s for s in plan["swings"]}
-            for role, leg, kind in (("leading", "R", "lead"), ("trailing", "L", "trail")):
-                d = sim["legs"][leg]
-                legs[role] = {"thigh_deg": np.rad2deg(d["theta"]), "knee_deg": np.rad2deg(d["kappa"]),
-                              "toe_xz": d["toe_xz"], "ankle_xz": d["ankle_xz"],
-                              "airborne": (swings[kind].t_off_s, swings[kind].t_land_s)}
-            # the model's posterior tilt (rad) as the Kiel measure's pelvic tilt (deg, anterior positive)
-            tilt = -np.rad2deg(sim["pelvic_tilt_rad"]) if "pelvic_tilt_rad" in sim else None
-            out.append(crossing_measures(sim["t_s"], legs, sim["pelvis_xz"],
-                                         (plan["x_near"], plan["x_far"], plan["height"]), tilt))
-    return out
+    subject, cfg, seed, i = job
+    return _crossing_measure_of(clearing_sim(subject, cfg, seed, "synth", str(subject.id), i))
+
+
+def _crossing_measure_of(sim: dict) -> dict:
+    """:func:`crossing_measures` of one trial's kinematics."""
+    plan = sim["plan"]
+    legs = {}
+    swings = {s.kind: s for s in plan["swings"]}
+    for role, leg, kind in (("leading", "R", "lead"), ("trailing", "L", "trail")):
+        d = sim["legs"][leg]
+        legs[role] = {"thigh_deg": np.rad2deg(d["theta"]), "knee_deg": np.rad2deg(d["kappa"]),
+                      "toe_xz": d["toe_xz"], "ankle_xz": d["ankle_xz"],
+                      "airborne": (swings[kind].t_off_s, swings[kind].t_land_s)}
+    # the model's posterior tilt (rad) as the Kiel measure's pelvic tilt (deg, anterior positive)
+    tilt = -np.rad2deg(sim["pelvic_tilt_rad"]) if "pelvic_tilt_rad" in sim else None
+    return crossing_measures(sim["t_s"], legs, sim["pelvis_xz"], (plan["x_near"], plan["x_far"], plan["height"]),
+                             tilt)
+
+
+def synthetic_crossing_measures(cfg: SynthConfig, subjects: Sequence, seed: int,
+                                n_per_subject: int | None = None, workers: int = 1) -> list[dict]:
+    """:func:`crossing_measures` of the default synthetic trials (trial ``i`` of subject ``s``: the kinematics
+    of ``stage_rng(seed, "synth", s.id, i)``, as the data stage draws them, a refused draw drawn again as
+    there), one dict per trial, drawn in ``workers`` processes; the pelvis is the model's iliac-crest point,
+    the foot its sole's toe tip and its malleolus."""
+    from obstacle_phase.synth.draws import map_draws
+
+    n = cfg.trials_per_subject if n_per_subject is None else n_per_subject
+    return map_draws(_crossing_measure, [(subject, cfg, seed, i) for subject in subjects for i in range(n)], workers)
+
+
+def _default_trial_measures(job) -> tuple[dict, dict | None, dict]:
+    """One default trial's timing row, crossing measures (the first ``trials_per_subject`` only) and crossing
+    peaks (a worker's job of :func:`default_trial_measures`)."""
+    from obstacle_phase.synth.coupling import peaks_of
+    from obstacle_phase.synth.draws import clearing_sim
+
+    subject, cfg, seed, i = job
+    sim = clearing_sim(subject, cfg, seed, "synth", str(subject.id), i)
+    return (_timing_of(sim, subject, i), _crossing_measure_of(sim) if i < cfg.trials_per_subject else None,
+            peaks_of(sim))
+
+
+def default_trial_measures(cfg: SynthConfig, subjects: Sequence, seed: int, n_per_subject: int,
+                           workers: int = 1) -> tuple[pd.DataFrame, list[dict], pd.DataFrame]:
+    """What the realism rows measure on the default trials, each trial drawn once: :func:`synthetic_timing`'s
+    rows and :func:`obstacle_phase.synth.coupling.synthetic_pairs`' peaks of ``n_per_subject`` trials per
+    subject, and :func:`synthetic_crossing_measures` of the first ``cfg.trials_per_subject`` of them. Trial
+    ``i`` of subject ``s``: ``stage_rng(seed, "synth", s.id, i)`` as the data stage draws it (a refused draw
+    drawn again), in ``workers`` processes."""
+    from obstacle_phase.synth.draws import map_draws
+
+    done = map_draws(_default_trial_measures, [(s, cfg, seed, i) for s in subjects for i in range(n_per_subject)],
+                     workers)
+    return (pd.DataFrame([d[0] for d in done]), [d[1] for d in done if d[1] is not None],
+            pd.DataFrame([d[2] for d in done]))
 
 
 #: the foot rows pool every obstacle height (``height_mm`` 0), as the duration rows: the Kiel obstacle is one
