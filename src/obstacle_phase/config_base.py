@@ -257,12 +257,17 @@ def from_dict(cls: type[T], values: dict | None) -> T:
 
 def renamed(cls: type, key: str) -> str | None:
     """The one-line error for ``key``, a flat field name of an earlier version that section ``cls`` moved into
-    a nested section (its ``RENAMED_PREFIXES``: ``{"phase.tracker_": "phase.tracker."}``), naming the new
-    key; None when ``key`` is no such name."""
+    a nested section (its ``RENAMED_PREFIXES``: ``{"phase.tracker_": "phase.tracker."}``, or whole names in
+    ``RENAMED_FIELDS``), naming the new key; None when ``key`` is no such name."""
     for old, new in getattr(cls, "RENAMED_PREFIXES", {}).items():
         section, _, prefix = old.rpartition(".")
         if key.startswith(prefix) and len(key) > len(prefix):
             return f"{section}.{key}: renamed to {new}{key[len(prefix):]}"
+    # whole names (``RENAMED_FIELDS``: ``{"synth.solve_enabled": "synth.solve.enabled"}``)
+    for old, new in getattr(cls, "RENAMED_FIELDS", {}).items():
+        section, _, name = old.rpartition(".")
+        if key == name:
+            return f"{section}.{key}: renamed to {new}"
     return None
 
 

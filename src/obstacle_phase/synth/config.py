@@ -8,8 +8,9 @@ documented as such.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from itertools import pairwise
+from typing import ClassVar
 
 from obstacle_phase.config_base import check, param, validate
 
@@ -557,6 +558,16 @@ class SynthConfig:
     solve: SolveConfig = field(default_factory=SolveConfig)
     #: the trailing swing conditioned on the leading one
     coupling: CouplingConfig = field(default_factory=CouplingConfig)
+
+    #: flat names a user may carry over (``synth.solve_enabled``, ``synth.coupling_lead_knee_on_lead_thigh``,
+    #: ``synth.lead_knee_on_lead_thigh``) -> their nested place, refused with the new name (config_base.renamed)
+    RENAMED_FIELDS: ClassVar[dict[str, str]] = {
+        **{f"synth.{sec}_{f.name}": f"synth.{sec}.{f.name}"
+           for sec, cls in (("solve", SolveConfig), ("coupling", CouplingConfig)) for f in fields(cls)},
+        **{f"synth.{f.name}": f"synth.{sec}.{f.name}"
+           for sec, cls in (("solve", SolveConfig), ("coupling", CouplingConfig)) for f in fields(cls)
+           if f.name != "enabled"},
+    }
 
 
     def __post_init__(self) -> None:
