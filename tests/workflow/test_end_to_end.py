@@ -28,7 +28,7 @@ from obstacle_phase import paths as P
 
 REPO = Path(__file__).resolve().parents[2]
 OVERRIDES = ["experiment=quick", "rate.latency_mode=fixed"]
-PLOT_RULES = {"fig3", "fig5", "ga_history", "fig_rate", "fig6", "fig_noise_baselines", "all"}
+PLOT_RULES = {"fig3", "fig5", "ga_history", "fig_rate", "fig6", "fig_noise_baselines", "crossing_side_view", "all"}
 NOISE_RULES = {"noise_chunk", "noise_sweep", "noise_inset", "headline", "fig6", "fig_noise_baselines", "all"}
 pytestmark = pytest.mark.slow
 
