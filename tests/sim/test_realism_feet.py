@@ -98,14 +98,14 @@ def test_floor_slope_is_fitted_to_the_flat_heel_heights():
 
 
 def test_synthetic_measures_agree_with_the_generator_summary():
-    from obstacle_phase.rng import stage_rng
-    from obstacle_phase.synth.generator import simulate
+    from obstacle_phase.synth.draws import clearing_sim
 
     cfg = SynthConfig()
     subjects = DataConfig().subjects[:1]
     got = synthetic_crossing_measures(cfg, subjects, seed=0, n_per_subject=3)
     for i, m in enumerate(got):
-        summary = simulate(subjects[0], cfg, stage_rng(0, "synth", subjects[0].id, i))["summary"]
+        # drawn as the dataset draws it (A/trial_003's first draw is refused by the clearance solve)
+        summary = clearing_sim(subjects[0], cfg, 0, "synth", subjects[0].id, i)["summary"]
         for role, kind in (("leading", "lead"), ("trailing", "trail")):
             # the same toe over the same obstacle: the segment's ends lie on the ground, off the obstacle
             assert abs(m[role]["toe_clearance_mm"] - summary[kind]["toe_clearance_mm"]) < 1e-6
