@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 from walks import OraclePredictor, synthetic_walk
 
+from obstacle_phase.config_base import ConfigError
 from obstacle_phase.control import STATES, ControllerConfig, CrossingController
 
 hypothesis = pytest.importorskip("hypothesis")
@@ -476,3 +477,25 @@ def test_a_prediction_whose_curves_are_not_of_the_declared_length_faults_with_th
     faults = [c for c in cmds if c.state == "fault"]
     assert faults and all("predictor refused its inputs: the prediction's thigh" in c.reason for c in faults)
     assert sum(1 for a, b in zip(cmds, cmds[1:]) if a.state != "fault" and b.state == "fault") == N_TRIALS
+
+
+@pytest.mark.parametrize("scale", [1e-3, 1e-300])
+def test_a_clock_in_another_unit_is_reported_on_every_step_not_taken_as_a_valid_walk(walk, scale):
+    """The walk's times scaled by 1e-3 (a clock in ks) or 1e-300 (subnormal steps): every sample used to be
+    accepted as valid, and no swing was ever seen (the onset needs 10 ms of clock): a walk of 3232 steps with
+    valid=True and no reason, the knee in stance. Intervals below min_sample_interval_s are rejected now: the
+    steps are reported (valid False, a reason), nothing is entered and the command stays in range."""
+    w, _, _, ctl = walk
+    cmds = drive(ctl, [(t * scale, v, h) for t, v, h in clean_samples(w)])
+    assert not any(c.entered for c in cmds)
+    invalid = [c for c in cmds if not c.valid]
+    assert len(invalid) > 0.9 * len(cmds) and all(c.reason for c in invalid)
+    assert any("below the shortest sample interval" in c.reason for c in invalid)
+
+
+def test_the_shortest_sample_interval_is_checked_against_the_longest_gap():
+    from obstacle_phase.phase.config import PhaseConfig
+
+    with pytest.raises(ConfigError, match="control.min_sample_interval_s"):
+        ControllerConfig(min_sample_interval_s=0.5, phase=PhaseConfig(max_forward_gap_s=0.2))
+    assert ControllerConfig(min_sample_interval_s=0.0).min_sample_interval_s == 0.0

@@ -175,6 +175,11 @@ class ControllerConfig:
     max_knee_rate_deg_s: float = param(800.0, doc="the knee command moves no faster than this on the sample clock, "
                                        "deg/s (the recorded knee of the default walk moves at up to 690 deg/s)",
                                        gt=0.0, le=1e5)
+    min_sample_interval_s: float = param(1e-4, doc="a sample less than this after the last one used is rejected "
+                                         "(as a repeated time: a clock in another unit, e.g. ks, or scaled to "
+                                         "subnormal numbers, is reported on every step, not taken as a valid stream "
+                                         "on which no swing is ever seen), s; 1e-4 is a tenth of the 1 kHz period, "
+                                         "0 turns it off", ge=0.0, le=1.0)
     max_crossing_dropout_s: float = param(0.3, doc="a crossing goes on through a dropout (rejected samples, or no "
                                           "samples) up to this long, its set point held; a longer one ends the "
                                           "crossing (a fault: the command ramps to safe_knee_deg), s", gt=0.0,
@@ -194,6 +199,8 @@ class ControllerConfig:
         check(self.trigger_ankle_rise_mm < self.max_abs_ankle_mm, s, "trigger_ankle_rise_mm", "< max_abs_ankle_mm",
               self.trigger_ankle_rise_mm)
         check(self.knee_max_deg > self.knee_min_deg, s, "knee_max_deg", "> knee_min_deg", self.knee_max_deg)
+        check(self.min_sample_interval_s < self.phase.max_forward_gap_s, s, "min_sample_interval_s",
+              "< phase.max_forward_gap_s", self.min_sample_interval_s)
         for name in ("stance_knee_deg", "safe_knee_deg"):
             value = getattr(self, name)
             check(self.knee_min_deg <= value <= self.knee_max_deg, s, name, "inside [knee_min_deg, knee_max_deg]",

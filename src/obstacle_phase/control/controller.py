@@ -222,7 +222,7 @@ class CrossingController:
         self._ankle_rate, self._ankle_slack = float(c.max_ankle_rate_mm_s), float(c.ankle_spike_slack_mm)
         # the one sample gate: the progress methods get only the samples it accepted (and are reset when it
         # starts a new stream), so they take them as checked (stream.feed_checked): one gate, one clock
-        self._gate = SampleGate.from_config(c.phase)
+        self._gate = SampleGate.from_config(c.phase, min_interval_s=c.min_sample_interval_s)
         self._level_knee = np.asarray(c.level_knee_deg, float)
         self._level = feed_checked(PhasePortraitEstimator(reference_thigh_deg=np.asarray(c.level_thigh_deg, float),
                                                           reference_knee_deg=self._level_knee,

@@ -51,7 +51,10 @@ class SampleGate:
     """The shared sample validation (see module). ``check`` never raises.
 
     Parameters (the :class:`~obstacle_phase.phase.config.PhaseConfig` fields of the same names):
-    max_abs_thigh_deg, max_forward_gap_s, timing_confirm_samples.
+    max_abs_thigh_deg, max_forward_gap_s, timing_confirm_samples; and ``min_interval_s`` (default 0: off; the
+    crossing controller's ``min_sample_interval_s``): a sample less than this after the last accepted one is
+    rejected and starts no candidate clock (a clock in another unit, e.g. ks or one scaled to subnormal
+    numbers, would otherwise be taken as a valid stream on which no swing is ever seen).
 
     Attributes: ``last_t`` (time of the last accepted sample, s; -inf since reset), ``clock_t`` (the latest
     time the clock is known to have reached: ``last_t``, or later by the good times of samples rejected for
@@ -59,20 +62,21 @@ class SampleGate:
     """
 
     __slots__ = ("_cand_n", "_cand_t", "_n_cand", "clock_t", "jump_s", "last_t", "max_abs_deg",
-                 "max_forward_gap_s", "timing_confirm_samples")
+                 "max_forward_gap_s", "min_interval_s", "timing_confirm_samples")
 
     def __init__(self, max_abs_thigh_deg: float = 180.0, max_forward_gap_s: float = 0.2,
-                 timing_confirm_samples: int = 2):
+                 timing_confirm_samples: int = 2, min_interval_s: float = 0.0):
         self.max_abs_deg = float(max_abs_thigh_deg)
         self.max_forward_gap_s = float(max_forward_gap_s)
+        self.min_interval_s = float(min_interval_s)
         self.timing_confirm_samples = int(timing_confirm_samples)
         self._cand_t = [math.nan] * CANDIDATE_CLOCKS
         self._cand_n = [0] * CANDIDATE_CLOCKS
         self.reset()
 
     @classmethod
-    def from_config(cls, c) -> SampleGate:
-        return cls(c.max_abs_thigh_deg, c.max_forward_gap_s, c.timing_confirm_samples)
+    def from_config(cls, c, min_interval_s: float = 0.0) -> SampleGate:
+        return cls(c.max_abs_thigh_deg, c.max_forward_gap_s, c.timing_confirm_samples, min_interval_s)
 
     def reset(self) -> None:
         """A new stream: the next sample with a finite time is accepted whatever its time."""
@@ -106,6 +110,9 @@ class SampleGate:
             if not math.isfinite(v):
                 return t, v, REJECT, "thigh angle is not finite"
             return t, v, REJECT, f"|thigh angle| above {self.max_abs_deg:g} deg"
+        if 0.0 < dt < self.min_interval_s:
+            return t, v, REJECT, (f"time step {dt:.3g} s below the shortest sample interval {self.min_interval_s:g} s "
+                                  "(a clock in another unit?)")
         if 0.0 < dt <= self.max_forward_gap_s or last == -math.inf:
             self._accept(t)
             return t, v, ACCEPT, ""
