@@ -10,11 +10,14 @@ def synthetic_recording(tmp_path_factory):
     """One synthetic trial (stand, level step, crossing, closing step, stand) written as MCAP."""
     from obstacle_phase.config import SubjectConfig
     from obstacle_phase.io.mcap_format import write_recording
-    from obstacle_phase.rng import stage_rng
     from obstacle_phase.synth.config import SynthConfig
+    from obstacle_phase.synth.draws import clearing_draw
     from obstacle_phase.synth.generator import generate_trial
 
-    trial = generate_trial(SubjectConfig(id="T"), "trial_001", SynthConfig(), stage_rng(0, "test_control", "rec"))
+    cfg = SynthConfig()
+    # drawn as every caller of the generator draws (a crossing the clearance solve refuses is drawn again)
+    trial = clearing_draw(lambda rng: generate_trial(SubjectConfig(id="T"), "trial_001", cfg, rng), cfg, 0,
+                          "test_control", "rec")
     path = tmp_path_factory.mktemp("rec") / "T" / "trial_001.mcap"
     write_recording(path, trial.recording)
     return path, trial
