@@ -48,15 +48,9 @@ def _pair_peaks(job) -> dict:
     from obstacle_phase.synth.draws import clearing_sim
 
     s, cfg, seed, i = job
+    from obstacle_phase.synth.validation import peaks_of
+
     return peaks_of(clearing_sim(s, cfg, seed, "synth", str(s.id), i))
-
-
-def peaks_of(sim: dict) -> dict:
-    """One trial's crossing peaks (:data:`PEAKS`, ``obstacle_height_mm``) from its kinematics."""
-    sm = sim["summary"]
-    return {"obstacle_height_mm": sim["plan"]["height"],
-            "lead_thigh_peak_deg": sm["lead"]["peak_thigh_deg"], "lead_knee_peak_deg": sm["lead"]["peak_knee_deg"],
-            "thigh_peak_deg": sm["trail"]["peak_thigh_deg"], "knee_peak_deg": sm["trail"]["peak_knee_deg"]}
 
 
 def synthetic_pairs(cfg, subjects: Sequence, seed: int, n_per_subject: int, workers: int = 1) -> pd.DataFrame:

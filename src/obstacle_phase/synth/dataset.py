@@ -13,16 +13,13 @@ from pathlib import Path
 import pandas as pd
 
 from obstacle_phase.synth.config import SynthConfig
-from obstacle_phase.synth.draws import clearing_draw, map_draws
+from obstacle_phase.synth.draws import clearing_draw, map_draws, trial_name
 from obstacle_phase.synth.generator import EVENT_KEYS, generate_trial
+
+__all__ = ["MANIFEST_COLUMNS", "clearing_trial", "trial_name", "write_synthetic_dataset"]
 
 MANIFEST_COLUMNS = ("trial_id", "subject", "trial", "path", "truth_path", "obstacle_height_mm",
                     "obstacle_length_mm", "obstacle_distance_mm", *EVENT_KEYS)
-
-
-def trial_name(index: int) -> str:
-    """``trial_001`` for index 0."""
-    return f"trial_{index + 1:03d}"
 
 
 def clearing_trial(subject, name: str, index: int, cfg: SynthConfig, seed: int):

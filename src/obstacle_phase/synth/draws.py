@@ -18,6 +18,11 @@ from concurrent.futures import ProcessPoolExecutor
 log = logging.getLogger("obstacle_phase.synth.dataset")
 
 
+def trial_name(index: int) -> str:
+    """``trial_001`` for index 0."""
+    return f"trial_{index + 1:03d}"
+
+
 def clearing_draw(make: Callable, cfg, seed: int, *keys):
     """``make(rng)`` for ``rng = stage_rng(seed, *keys)``; a draw refused by the clearance solve is logged
     (one warning line) and drawn again from ``stage_rng(seed, *keys, "redraw", k)``; the last refusal is

@@ -245,6 +245,7 @@ from scipy.ndimage import gaussian_filter1d, maximum_filter1d
 
 from obstacle_phase.io.recording import MARKERS, Recording, TrialMeta
 from obstacle_phase.synth.config import SynthConfig
+from obstacle_phase.synth.foot_box import ClearanceError, clearance_mm, foot_box_distance_mm
 from obstacle_phase.synth.kinematics import (
     extrapolated_interp,
     forward_kinematics,
@@ -253,6 +254,7 @@ from obstacle_phase.synth.kinematics import (
     quintic_hermite,
     rotate_xz,
 )
+from obstacle_phase.synth.swing_solve import solve_crossing
 
 G_MPS2 = 9.80665
 LEGS = ("L", "R")
@@ -732,33 +734,6 @@ def _foot_points(ankle: np.ndarray, pitch: np.ndarray, body: _Body) -> tuple[np.
     return ankle + rotate_xz(body.heel_local(), pitch), ankle + rotate_xz(body.toe_local(), pitch)
 
 
-def _clearance(heel: np.ndarray, toe: np.ndarray, box: tuple[float, float, float]) -> tuple[float, float]:
-    """(toe clearance, whole-foot clearance) above the box top while over it, mm (inf if never over)."""
-    x0, x1, h = box
-    over = (toe[:, 0] >= x0) & (toe[:, 0] <= x1)
-    toe_z = list(toe[over, 1])
-    # the toe's height exactly above each edge (interpolated between samples), so the clearance is a
-    # continuous function of the flexion gain and the bisection converges to the target
-    for xe in (x0, x1):
-        k = np.flatnonzero((toe[:-1, 0] - xe) * (toe[1:, 0] - xe) <= 0)
-        for i in k:
-            dx = toe[i + 1, 0] - toe[i, 0]
-            w = 0.0 if dx == 0 else (xe - toe[i, 0]) / dx
-            toe_z.append(toe[i, 1] + w * (toe[i + 1, 1] - toe[i, 1]))
-    toe_c = float(np.min(toe_z) - h) if toe_z else np.inf
-    # the sole is the heel-toe line: its lowest point over [x0, x1] is an end inside or an edge crossing
-    cands = [toe_c]
-    over_h = (heel[:, 0] >= x0) & (heel[:, 0] <= x1)
-    if over_h.any():
-        cands.append(float(np.min(heel[over_h, 1]) - h))
-    for xe in (x0, x1):
-        span = (heel[:, 0] <= xe) & (toe[:, 0] >= xe)
-        if span.any():
-            w = (xe - heel[span, 0]) / np.maximum(toe[span, 0] - heel[span, 0], 1e-9)
-            cands.append(float(np.min(heel[span, 1] + w * (toe[span, 1] - heel[span, 1])) - h))
-    return toe_c, min(cands)
-
-
 def _solve_swing(sw: _Swing, t: np.ndarray, pelvis: np.ndarray, legs: dict, cfg: SynthConfig,
                  body: _Body) -> dict:
     """Fill one swing's joint angles (in ``legs[sw.leg]``) so the toe reaches the target clearance.
@@ -843,7 +818,7 @@ def _solve_swing(sw: _Swing, t: np.ndarray, pelvis: np.ndarray, legs: dict, cfg:
         else:  # level step: the middle of the toe's travel, over the ground
             x_a, x_b = toe[0, 0], toe[-1, 0]
             box = (x_a + 0.35 * (x_b - x_a), x_a + 0.65 * (x_b - x_a), 0.0)
-        toe_c, foot_c = _clearance(heel, toe, box)
+        toe_c, foot_c = clearance_mm(heel, toe, box)
         stretch = float(np.max(np.hypot(*(ankle - pelvis[idx]).T)) / reach_max)
         return toe_c, foot_c, (th_s, ka_s, heel, toe, ankle, stretch)
 
@@ -925,8 +900,6 @@ def _solve_crossing_swing(sw: _Swing, ts: np.ndarray, idx: np.ndarray, pelvis: n
     that allows. The pelvis and the other leg's stance angles over the swing are updated in place.
     Raises :class:`~obstacle_phase.synth.swing_solve.ClearanceError` when no solution clears.
     """
-    from obstacle_phase.synth.swing_solve import solve_crossing
-
     ctx = _CrossingContext.of(sw, ts, idx, pelvis, legs, cfg, body, an_s, bounds)
     free, ev, info = solve_crossing(ctx, sw, cfg)
     th, ka, an = legs[sw.leg]["theta"], legs[sw.leg]["kappa"], legs[sw.leg]["ankle"]
@@ -937,12 +910,10 @@ def _solve_crossing_swing(sw: _Swing, ts: np.ndarray, idx: np.ndarray, pelvis: n
     if free.pelvis_shift_mm or free.pelvis_skew_mm:
         _restand(legs["R" if sw.leg == "L" else "L"], pelvis, idx, body)
     heel, toe, ankle = ev.heel_xz, ev.toe_xz, ev.ankle_xz
-    toe_c, foot_c = _clearance(heel, toe, sw.box)
+    toe_c, foot_c = clearance_mm(heel, toe, sw.box)
     x0, x1, h = sw.box
     gap_x = np.maximum(np.maximum(x0 - ankle[:, 0], ankle[:, 0] - x1), 0.0)
     malleolus_mm = float(np.min(np.hypot(gap_x, np.maximum(ankle[:, 1] - h, 0.0))))
-    from obstacle_phase.synth.swing_solve import foot_box_distance_mm
-
     info.setdefault("foot_box_distance_mm", foot_box_distance_mm(ankle, heel, toe, sw.box))
     reach_max = body.reach_mm(np.deg2rad(cfg.stance_knee_min_deg))
     stretch = float(np.max(np.hypot(*(ankle - ev.pelvis_xz).T)) / reach_max)
@@ -1024,6 +995,11 @@ class _CrossingContext:
         length = np.where(np.isfinite(st[:, 0]), np.hypot(*(pel - st).T), np.nan)
         return cls(sw, ts, (ts - t0) / (t1 - t0), pel, st, length, an_s, bounds, knee_knots, thigh_knots,
                    u_off, rise, body, cfg, dt_s=dt)
+
+    def curves(self, timing_shift: float, thigh_offset_deg: float, knee_offset_deg: float, tilt_scale: float,
+               pelvis_shift_mm: tuple[float, float]) -> _CrossingCurves:
+        """The swing's curves for these free parts (:func:`_crossing_curves`), on this context's grid."""
+        return _crossing_curves(self, timing_shift, thigh_offset_deg, knee_offset_deg, tilt_scale, pelvis_shift_mm)
 
     def sub(self, step: int) -> _CrossingContext:
         """The same context on every ``step``-th sample (ends kept) for a faster solve."""
@@ -1144,8 +1120,6 @@ def simulate(subject, cfg: SynthConfig, rng: np.random.Generator) -> dict:
     """
     if not cfg.solve.enabled:
         return _simulate_once(subject, cfg, rng, 0.0)
-    from obstacle_phase.synth.swing_solve import ClearanceError
-
     err = None
     for change in cfg.solve.lead_offset_changes_mm:
         trial_rng = copy.deepcopy(rng)
@@ -1240,8 +1214,6 @@ def generate_trial(subject, trial: str, cfg: SynthConfig, rng: np.random.Generat
     right lateral malleolus. ``truth`` (F rows): :data:`TRUTH_COLUMNS`; ``events``: :data:`EVENT_KEYS`.
     """
     from obstacle_phase.synth.sensors import imu_samples, marker_frames
-
-    from obstacle_phase.synth.swing_solve import ClearanceError
 
     try:
         sim = simulate(subject, cfg, rng)

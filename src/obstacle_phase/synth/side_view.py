@@ -40,8 +40,7 @@ def side_view_paths(cfg, subjects: Sequence, seed: int) -> list[dict]:
     ``trial``, ``box`` (0, length, height), ``toe``/``heel``/``ankle`` (N, 2) over the swing, ``inside`` (any
     foot point inside the box) and ``distance_mm`` (least signed distance of toe, heel and malleolus to the
     box)."""
-    from obstacle_phase.synth.dataset import trial_name
-    from obstacle_phase.synth.draws import clearing_sim
+    from obstacle_phase.synth.draws import clearing_sim, trial_name
 
     out = []
     for s in subjects:

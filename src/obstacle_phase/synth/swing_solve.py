@@ -31,11 +31,9 @@ from dataclasses import astuple, dataclass
 import numpy as np
 from scipy.optimize import minimize
 
-from obstacle_phase.errors import DataError
+from obstacle_phase.synth.foot_box import ClearanceError, clearance_mm, foot_box_distance_mm
 
-
-class ClearanceError(DataError):
-    """A crossing swing whose solve found no curves that carry the foot over the obstacle."""
+__all__ = ["ClearanceError", "CrossingFreeParts", "foot_box_distance_mm", "solve_crossing"]
 
 
 @dataclass(frozen=True)
@@ -55,33 +53,15 @@ _SCALES = np.array([0.05, 5.0, 5.0, 0.5, 50.0, 50.0])
 _ZERO = np.array(astuple(CrossingFreeParts()))
 
 
-def _box_distance_mm(p: np.ndarray, box: tuple[float, float, float]) -> np.ndarray:
-    """Signed distance of side-view points (N, 2) to the obstacle box [x0, x1] x [0, h], mm (< 0 inside)."""
-    x0, x1, h = box
-    dx = np.maximum(x0 - p[:, 0], p[:, 0] - x1)
-    dz = p[:, 1] - h
-    outside = np.hypot(np.maximum(dx, 0.0), np.maximum(dz, 0.0))
-    inside = np.minimum(np.maximum(dx, dz), 0.0)
-    return np.where((dx > 0) | (dz > 0), outside, inside)
-
-
-def foot_box_distance_mm(ankle: np.ndarray, heel: np.ndarray, toe: np.ndarray,
-                         box: tuple[float, float, float]) -> float:
-    """Least signed distance of toe, heel and malleolus to the obstacle box over a swing, mm (< 0: inside)."""
-    return float(min(_box_distance_mm(q, box).min() for q in (ankle, heel, toe)))
-
-
 def _parts(x: np.ndarray) -> CrossingFreeParts:
     return CrossingFreeParts(*(_ZERO + x * _SCALES))
 
 
 def solve_crossing(ctx, sw, cfg):
     """Solve one crossing swing (see module docstring). Returns (free parts, curves on the full grid, info)."""
-    from obstacle_phase.synth.generator import _clearance, _crossing_curves
-
     sc = cfg.solve
     if not sc.enabled:
-        return CrossingFreeParts(), _crossing_curves(ctx, sw.timing_shift, 0.0, 0.0, 1.0, (0.0, 0.0)), {}
+        return CrossingFreeParts(), ctx.curves(sw.timing_shift, 0.0, 0.0, 1.0, (0.0, 0.0)), {}
     target = float(sw.clearance_target_mm)
     box = sw.box
     coarse = ctx.sub(sc.grid_step)
@@ -89,7 +69,7 @@ def solve_crossing(ctx, sw, cfg):
     def curves(x, c=coarse):
         p = _parts(x)
         shift = float(np.clip(sw.timing_shift + p.timing_shift_change, -0.2, 0.2))
-        return _crossing_curves(c, shift, p.thigh_offset_deg, p.knee_offset_deg, p.tilt_scale,
+        return c.curves(shift, p.thigh_offset_deg, p.knee_offset_deg, p.tilt_scale,
                                 (p.pelvis_shift_mm, p.pelvis_skew_mm))
 
     ref = curves(np.zeros(6))
@@ -101,7 +81,7 @@ def solve_crossing(ctx, sw, cfg):
         key = x.tobytes()
         if key not in cache:
             c = curves(x)
-            toe_c, foot_c = _clearance(c.heel_xz, c.toe_xz, box)
+            toe_c, foot_c = clearance_mm(c.heel_xz, c.toe_xz, box)
             dist = foot_box_distance_mm(c.ankle_xz, c.heel_xz, c.toe_xz, box)
             vx = np.diff(c.pelvis_xz[:, 0]) / np.diff(coarse.ts)
             dev = (np.mean((np.rad2deg(c.thigh_rad - c.tilt_rad) - ref_hip) ** 2)
@@ -150,9 +130,9 @@ def solve_crossing(ctx, sw, cfg):
             f"costs {ev(best)[0]:.0f} deg^2 (at most {sc.max_cost_deg2:.0f})")
     p = _parts(best)
     shift = float(np.clip(sw.timing_shift + p.timing_shift_change, -0.2, 0.2))
-    full = _crossing_curves(ctx, shift, p.thigh_offset_deg, p.knee_offset_deg, p.tilt_scale,
+    full = ctx.curves(shift, p.thigh_offset_deg, p.knee_offset_deg, p.tilt_scale,
                             (p.pelvis_shift_mm, p.pelvis_skew_mm))
-    toe_c, _ = _clearance(full.heel_xz, full.toe_xz, box)
+    toe_c, _ = clearance_mm(full.heel_xz, full.toe_xz, box)
     dist = foot_box_distance_mm(full.ankle_xz, full.heel_xz, full.toe_xz, box)
     if toe_c < sc.toe_clearance_min_mm - sc.full_grid_tolerance_mm or dist < 0.0:
         raise ClearanceError(

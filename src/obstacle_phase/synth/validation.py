@@ -545,10 +545,17 @@ def synthetic_crossing_measures(cfg: SynthConfig, subjects: Sequence, seed: int,
     return map_draws(_crossing_measure, [(subject, cfg, seed, i) for subject in subjects for i in range(n)], workers)
 
 
+def peaks_of(sim: dict) -> dict:
+    """One trial's crossing peaks (:data:`obstacle_phase.synth.coupling.PEAKS`, ``obstacle_height_mm``) from its kinematics."""
+    sm = sim["summary"]
+    return {"obstacle_height_mm": sim["plan"]["height"],
+            "lead_thigh_peak_deg": sm["lead"]["peak_thigh_deg"], "lead_knee_peak_deg": sm["lead"]["peak_knee_deg"],
+            "thigh_peak_deg": sm["trail"]["peak_thigh_deg"], "knee_peak_deg": sm["trail"]["peak_knee_deg"]}
+
+
 def _default_trial_measures(job) -> tuple[dict, dict | None, dict]:
     """One default trial's timing row, crossing measures (the first ``trials_per_subject`` only) and crossing
     peaks (a worker's job of :func:`default_trial_measures`)."""
-    from obstacle_phase.synth.coupling import peaks_of
     from obstacle_phase.synth.draws import clearing_sim
 
     subject, cfg, seed, i = job
