@@ -130,8 +130,9 @@ def draw_side_view(paths: list[dict], kiel: list[dict]):
     handles = [plt.Line2D([], [], color=colours[q], label=names[q]) for q in POINTS]
     handles += [plt.Line2D([], [], color="tab:red", label="swing with a foot point inside the box"),
                 Rectangle((0, 0), 1, 1, fill=False, ec="0.5", label="obstacle (side view)")]
-    fig.legend(handles=handles, loc="lower center", ncol=5, fontsize=8, frameon=False)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    # the legend above the panels: the saved figure's caption goes below them
+    fig.legend(handles=handles, loc="upper center", ncol=5, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
     return fig
 
 
