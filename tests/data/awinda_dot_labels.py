@@ -1,7 +1,9 @@
-"""Regenerate ``tests/data/awinda_dot_labels.csv``: the Awinda laps' crossing and level strides per foot, labelled
-by the Movella Dot system recorded beside the Awinda sensors, on the Awinda clock.
+"""The Awinda laps' crossing and level strides per foot, labelled by the Movella Dot system recorded beside the
+Awinda sensors, on the Awinda clock: made from a fetched copy of the dataset when the tests run (the dataset's
+labels are never committed), or written to a CSV to look at:
 
-    python tests/data/awinda_dot_labels.py [DATASET_ROOT]   # default data/external/awinda-obstacle-laps
+    python tests/data/awinda_dot_labels.py [DATASET_ROOT] [--out awinda_dot_labels.csv]
+    # DATASET_ROOT default data/external/awinda-obstacle-laps
 
 How the labels are made (nothing here reads a thigh sensor, the signal the controller's thigh trigger uses):
 
@@ -22,20 +24,19 @@ How the labels are made (nothing here reads a thigh sensor, the signal the contr
    of a high stride of the same foot, refined to the median of those matched differences. The table records
    the offset, how many Dot high windows matched and the largest matched residual of each test.
 
-Review the diff of the table before committing it; ``tests/realimu/test_thigh_trigger_dot_labels.py`` reads it.
+``tests/realimu/test_thigh_trigger_dot_labels.py`` calls :func:`labels` on the fetched dataset.
 """
 
 from __future__ import annotations
 
+import argparse
 import csv
-import sys
 from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[2]
-TABLE = Path(__file__).with_suffix(".csv")
 DOT_RATE_HZ = 60.0
 CROSSING_MIN_M = 0.2
 LEVEL_MAX_M = 0.15
@@ -119,14 +120,16 @@ def labels(root: Path, tests=None) -> list[dict]:
 
 
 def main(argv=None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    root = Path(argv[0]) if argv else REPO / "data" / "external" / "awinda-obstacle-laps"
-    rows = labels(root)
-    with TABLE.open("w", newline="", encoding="utf-8") as fh:
+    ap = argparse.ArgumentParser(description="write the Dot stride labels of the Awinda laps to a CSV")
+    ap.add_argument("root", nargs="?", type=Path, default=REPO / "data" / "external" / "awinda-obstacle-laps")
+    ap.add_argument("--out", type=Path, default=Path("awinda_dot_labels.csv"))
+    args = ap.parse_args(argv)
+    rows = labels(args.root)
+    with args.out.open("w", newline="", encoding="utf-8") as fh:
         w = csv.DictWriter(fh, fieldnames=COLUMNS, lineterminator="\n")
         w.writeheader()
         w.writerows(rows)
-    print(f"wrote {len(rows)} labels to {TABLE}")
+    print(f"wrote {len(rows)} labels to {args.out}")
     return 0
 
 

@@ -1,7 +1,7 @@
 """The controller's thigh trigger on the real Awinda laps, scored against labels it cannot see.
 
-The labels (``tests/data/awinda_dot_labels.csv``, made by ``tests/data/awinda_dot_labels.py``, whose docstring
-says how) are the Movella Dot system's own stride windows per foot: the experimenters' terrain label and the Dot
+The labels (made from the fetched dataset by ``tests/data/awinda_dot_labels.py``, whose docstring says how;
+the dataset's labels are never committed) are the Movella Dot system's own stride windows per foot: the experimenters' terrain label and the Dot
 foot sensor's peak height, put on the Awinda clock by one offset per test found from the Awinda foot sensors.
 No thigh signal enters them; the trigger reads only the prosthetic thigh (``trigger="thigh"``).
 
@@ -25,7 +25,6 @@ thresholds are near 0 the second (``test_a_broken_trigger_fails_the_bounds``).
 
 from __future__ import annotations
 
-import csv
 import functools
 import importlib.util
 from pathlib import Path
@@ -42,7 +41,7 @@ ROOT = next((p for p in CANDIDATES if (p / "Data" / "Awinda IMUs" / "Test 10").i
 pytestmark = pytest.mark.skipif(ROOT is None, reason="Awinda laps with the Dot logs not present "
                                 "(obstacle-phase datasets fetch awinda-obstacle-laps)")
 
-LABELS = REPO / "tests" / "data" / "awinda_dot_labels.csv"
+LABEL_SCRIPT = REPO / "tests" / "data" / "awinda_dot_labels.py"
 DEVELOPMENT = ("Test 4", "Test 6", "Test 7", "Test 8")
 HELD_OUT = ("Test 9", "Test 10")
 BEFORE_S = 0.6
@@ -51,9 +50,13 @@ MIN_ENTERED = 0.90
 MAX_FALSE = 0.15
 
 
+@functools.cache
 def _label_rows() -> list[dict]:
-    with LABELS.open(encoding="utf-8") as fh:
-        return list(csv.DictReader(fh))
+    """Every test's labels, as text (as a CSV of them reads back)."""
+    spec = importlib.util.spec_from_file_location("awinda_dot_labels", LABEL_SCRIPT)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return [{k: str(v) for k, v in r.items()} for r in mod.labels(ROOT)]
 
 
 @functools.cache
@@ -127,20 +130,14 @@ def _check_bounds(name: str, tests, predictor, min_level: int) -> None:
     assert s["false"] <= MAX_FALSE * s["level"], _report(name, s)
 
 
-def test_the_label_table_is_what_its_script_makes_from_the_dot_logs():
-    spec = importlib.util.spec_from_file_location("awinda_dot_labels", LABELS.with_suffix(".py"))
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    made = mod.labels(ROOT, ["Test 4"])
-    table = [r for r in _label_rows() if r["test"] == "Test 4"]
-    assert len(made) == len(table) > 0
-    for m, r in zip(made, table, strict=True):
-        assert {k: str(v) for k, v in m.items()} == r
+def test_the_dot_labels_are_synced_to_the_awinda_clock_and_hold_crossings_of_every_test():
     # the Dot -> Awinda sync matched (nearly) every Dot high stride of each test to an Awinda foot high stride
+    rows = _label_rows()
     for test in DEVELOPMENT + HELD_OUT:
-        r = next(r for r in _label_rows() if r["test"] == test)
+        r = next(r for r in rows if r["test"] == test)
         assert int(r["sync_matched"]) >= 0.7 * int(r["sync_high_windows"]), r
-        assert sum(1 for x in _label_rows() if x["test"] == test and x["kind"] == "crossing") >= 5
+        assert float(r["sync_max_residual_s"]) <= 0.3, r
+        assert sum(1 for x in rows if x["test"] == test and x["kind"] == "crossing") >= 5
 
 
 def test_the_thigh_trigger_enters_the_dot_labelled_crossings_and_not_the_level_strides(predictor):
