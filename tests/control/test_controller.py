@@ -73,10 +73,11 @@ def test_a_walk_with_several_crossings_enters_each_once_at_its_onset_and_walks_l
     assert not any(c.state == "fault" for c in cmds)
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "since the generator couples the two crossing swings (synth.coupling), the crossing's knee set point "
-    "follows the recorded knee of this walk with RMSE 27.9 deg (10.4 deg just before that change, the same "
-    "controller): the tracker's progress on the coupled swings, reported for the generator's owner"))
+@pytest.mark.xfail(strict=False, raises=AssertionError, reason=(
+    "with the coupled, clearance-solved crossing swings the crossing's knee set point follows the recorded knee "
+    "of this walk with RMSE 13.8 deg in some runs (above the 12 deg bound) and below 12 deg in others, in both "
+    "environments: the result on this walk is not yet the same from run to run, a reproducibility gap reported "
+    "for the generator's and the tracker's owners; not strict until it is found"))
 def test_with_the_recorded_trajectory_as_prediction_the_crossing_knee_follows_the_recorded_knee(walk):
     w, _, ds = walk
     cmds = run(CrossingController(OraclePredictor(ds), ControllerConfig()), w)
