@@ -369,7 +369,9 @@ def measure_kernels(trials, samples=9, target_s=0.004, extra=None, quiet=False):
               f"trial {trials[0][0]}, n' {nms.min():.0f}-{nms.max():.0f}, {cells} band cells per lane, "
               f"{full_cells} full cells):")
         for name, (v, r, rc) in out.items():
-            extra_txt = f"   per walked cell {rc:5.2f}" if rc != r else ""
+            # only where the walked cells are not the useful ones (several live SIMD lanes): the counts decide,
+            # not the two ratios, which may differ by rounding where the counts are equal
+            extra_txt = f"   per walked cell {rc:5.2f}" if walked[name] != runs[name][1] else ""
             print(f"  {name:<22} {v:6.2f} ns/cell   ratio to minimal {r:5.2f}{extra_txt}")
     return out
 
